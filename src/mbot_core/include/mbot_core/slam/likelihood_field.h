@@ -1,0 +1,100 @@
+// The per-cell lookup table both MCL sensor models score scans with, and the scan scoring loop.
+//
+// A sensor model (sensor_model.h) fills one float per map cell: the log-likelihood term of a
+// laser end point falling in that cell. Scoring a particle is then, per used hit ray: transform
+// the end point by the particle's pose (float), floor it to a cell, bounds check, one table
+// load, add. Ray origins and no-return rays are not used (end-point models).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "mbot_core/geometry/pose2d.h"
+#include "mbot_core/slam/laser_rays.h"
+#include "mbot_core/slam/particle.h"
+
+namespace mbot::slam {
+
+// Which hit rays of a LaserRays a sensor model scores.
+struct RaySelectionOptions {
+  int ray_stride = 1;  // use every ray_stride-th hit ray (>= 1), counted over hit rays only
+  // After the stride, at most this many rays, evenly spaced over those left; 0 = no limit.
+  int max_beams = 0;
+
+  std::string validate(const std::string& prefix = "") const;
+};
+
+// The selected hit rays' end points in the body frame (m), structure-of-arrays so the scoring
+// loop streams them. Reuse one across updates: prepareScan() only reallocates when it grows.
+struct PreparedScan {
+  std::vector<float> end_x;
+  std::vector<float> end_y;
+  size_t size() const { return end_x.size(); }
+  bool empty() const { return end_x.empty(); }
+};
+
+// Selects rays per `options` (which must be valid): hit rays with finite end points only.
+void prepareScan(const LaserRays& rays, const RaySelectionOptions& options, PreparedScan* scan);
+
+// The grid geometry and per-cell table. Row-major, cells[row * width + col], row 0 at the
+// origin; the origin pose (x, y, yaw) is the world pose of the outer corner of cell (0, 0).
+// Before any map is set the table is empty and every point is off the map.
+class LikelihoodField {
+ public:
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double resolutionM() const { return resolution_m_; }
+  const geometry::Pose2D& origin() const { return origin_; }
+  bool hasMap() const { return !table_.empty(); }
+  // The rays a filter should prepareScan() for this model (from the model's options).
+  const RaySelectionOptions& rayOptions() const { return rays_; }
+
+  // Log-likelihood term of one end point in cell (col, row); offMapLogLikelihood() outside.
+  float cellLogLikelihood(int col, int row) const;
+  // The same for a world point (m, map frame).
+  float pointLogLikelihood(double x_m, double y_m) const;
+  float offMapLogLikelihood() const { return off_map_; }
+
+  // Sum over the scan's rays of the end points' terms with the body at `pose` (map frame).
+  // 0 for an empty scan. A non-finite pose scores every ray as off the map.
+  double logLikelihood(const PreparedScan& scan, const geometry::Pose2D& pose) const;
+  // logLikelihood() of every particle's pose into (*out)[i] (resized to particles.size()).
+  void logLikelihoods(const PreparedScan& scan, const ParticleVector& particles,
+                      std::vector<double>* out) const;
+
+ protected:
+  LikelihoodField() = default;
+  ~LikelihoodField() = default;
+  LikelihoodField(const LikelihoodField&) = default;
+  LikelihoodField& operator=(const LikelihoodField&) = default;
+
+  // Sets the geometry and resizes the table (contents unspecified; the caller fills it).
+  void resetGeometry(int width, int height, double resolution_m, const geometry::Pose2D& origin,
+                     float off_map_log_likelihood);
+  // Table entry of in-map cell (col, row) (for filling it after resetGeometry()).
+  float& mutableCell(int col, int row) {
+    return table_[(static_cast<size_t>(row) + 1) * (width_ + 2) + col + 1];
+  }
+  void setRayOptions(const RaySelectionOptions& rays) { rays_ = rays; }
+
+ private:
+  int width_ = 0;
+  int height_ = 0;
+  double resolution_m_ = 1.0;
+  geometry::Pose2D origin_;
+  double origin_cos_ = 1.0;
+  double origin_sin_ = 0.0;
+  float off_map_ = 0.0f;
+  RaySelectionOptions rays_;
+  std::vector<float> table_;  // (width + 2) x (height + 2): a border of off-map cells
+};
+
+// Exact squared Euclidean distance transform (Felzenszwalb-Huttenlocher, separable, O(cells)):
+// for every cell of a width x height row-major grid, the squared distance in cells between its
+// centre and the nearest cell with occupied[i] != 0, capped at cap_cells^2 (also when the grid
+// has no occupied cell). Results are exact integers stored as float.
+std::vector<float> squaredDistanceTransform(const std::vector<unsigned char>& occupied, int width,
+                                            int height, int cap_cells);
+
+}  // namespace mbot::slam

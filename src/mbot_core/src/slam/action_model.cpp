@@ -1,0 +1,103 @@
+#include "mbot_core/slam/action_model.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "mbot_core/geometry/angles.h"
+#include "mbot_core/sim/random.h"
+
+namespace mbot::slam {
+namespace {
+
+bool finiteNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
+
+bool finitePose(const geometry::Pose2D& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+}
+
+}  // namespace
+
+std::string ActionModelOptions::validate(const std::string& prefix) const {
+  if (!finiteNonNegative(k1)) return prefix + "k1 must be finite and >= 0";
+  if (!finiteNonNegative(k2)) return prefix + "k2 must be finite and >= 0";
+  if (!finiteNonNegative(min_dist_m)) return prefix + "min_dist_m must be finite and >= 0";
+  if (!finiteNonNegative(min_theta_rad)) return prefix + "min_theta_rad must be finite and >= 0";
+  if (!finiteNonNegative(min_std_xy_m)) return prefix + "min_std_xy_m must be finite and >= 0";
+  if (!finiteNonNegative(min_std_theta_rad)) {
+    return prefix + "min_std_theta_rad must be finite and >= 0";
+  }
+  return "";
+}
+
+ActionModel::ActionModel(const ActionModelOptions& options) : options_(options) {
+  const std::string error = options_.validate("ActionModelOptions.");
+  if (!error.empty()) throw std::invalid_argument(error);
+}
+
+MotionIncrement ActionModel::decompose(const geometry::Pose2D& from, const geometry::Pose2D& to,
+                                       double min_dist_for_alpha_m) {
+  const double dx = to.x - from.x;
+  const double dy = to.y - from.y;
+  MotionIncrement inc;
+  inc.dtheta_rad = geometry::angleDiff(to.theta, from.theta);
+  inc.ds_m = std::hypot(dx, dy);
+  if (inc.ds_m < min_dist_for_alpha_m || inc.ds_m == 0.0) return inc;
+  inc.alpha_rad = geometry::angleDiff(std::atan2(dy, dx), from.theta);
+  if (std::abs(inc.alpha_rad) > M_PI / 2.0) {
+    // Backing up: the motion is along the reversed heading.
+    inc.alpha_rad = geometry::wrapAngle(inc.alpha_rad + M_PI);
+    inc.ds_m = -inc.ds_m;
+  }
+  return inc;
+}
+
+bool ActionModel::updateOdometry(const geometry::Pose2D& odom) {
+  increment_ = MotionIncrement{};
+  if (!finitePose(odom)) return false;
+  if (!initialized_) {
+    initialized_ = true;
+    last_applied_ = odom;
+    return false;
+  }
+  const MotionIncrement inc = decompose(last_applied_, odom, options_.min_dist_m);
+  if (std::abs(inc.ds_m) < options_.min_dist_m &&
+      std::abs(inc.dtheta_rad) < options_.min_theta_rad) {
+    return false;  // too small: keep accumulating against last_applied_
+  }
+  increment_ = inc;
+  last_applied_ = odom;
+  return true;
+}
+
+geometry::Pose2D ActionModel::sample(const geometry::Pose2D& particle, std::mt19937_64& rng) const {
+  return sample(particle, increment_, rng);
+}
+
+geometry::Pose2D ActionModel::sample(const geometry::Pose2D& particle, const MotionIncrement& inc,
+                                     std::mt19937_64& rng) const {
+  const double rot2 = geometry::angleDiff(inc.dtheta_rad, inc.alpha_rad);
+  const double min_var_theta = options_.min_std_theta_rad * options_.min_std_theta_rad;
+  const double min_var_xy = options_.min_std_xy_m * options_.min_std_xy_m;
+  // Eq. 7, with N(0, k|x|) read as variance k|x|.
+  const double e1 =
+      std::sqrt(options_.k1 * std::abs(inc.alpha_rad) + min_var_theta) * sim::gaussian(rng);
+  const double e2 = std::sqrt(options_.k2 * std::abs(inc.ds_m) + min_var_xy) * sim::gaussian(rng);
+  const double e3 = std::sqrt(options_.k1 * std::abs(rot2) + min_var_theta) * sim::gaussian(rng);
+  // Eq. 8.
+  const double heading = particle.theta + inc.alpha_rad + e1;
+  const double ds = inc.ds_m + e2;
+  return {particle.x + ds * std::cos(heading), particle.y + ds * std::sin(heading),
+          geometry::wrapAngle(particle.theta + inc.dtheta_rad + e1 + e3)};
+}
+
+void ActionModel::apply(ParticleVector* particles, std::mt19937_64& rng) const {
+  for (Particle& p : *particles) p.pose = sample(p.pose, rng);
+}
+
+void ActionModel::reset() {
+  initialized_ = false;
+  last_applied_ = geometry::Pose2D{};
+  increment_ = MotionIncrement{};
+}
+
+}  // namespace mbot::slam

@@ -1,0 +1,200 @@
+#include "mbot_core/slam/likelihood_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mbot::slam {
+namespace {
+
+bool finitePose(const geometry::Pose2D& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+}
+
+// 1D squared distance transform of sampled function f (Felzenszwalb & Huttenlocher 2012):
+// d[q] = min_p (q - p)^2 + f[p]. v, z are scratch of size n and n + 1.
+void distanceTransform1d(const float* f, int n, float* d, int* v, double* z) {
+  int k = 0;
+  v[0] = 0;
+  z[0] = -std::numeric_limits<double>::infinity();
+  z[1] = std::numeric_limits<double>::infinity();
+  auto intersection = [&](int q, int p) {
+    return ((static_cast<double>(f[q]) + static_cast<double>(q) * q) -
+            (static_cast<double>(f[p]) + static_cast<double>(p) * p)) /
+           (2.0 * (q - p));
+  };
+  for (int q = 1; q < n; ++q) {
+    double s = intersection(q, v[k]);
+    while (s <= z[k]) {  // z[0] = -inf ends this at k = 0
+      --k;
+      s = intersection(q, v[k]);
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = std::numeric_limits<double>::infinity();
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    const double dq = q - v[k];
+    d[q] = static_cast<float>(dq * dq + f[v[k]]);
+  }
+}
+
+}  // namespace
+
+std::string RaySelectionOptions::validate(const std::string& prefix) const {
+  if (ray_stride < 1) return prefix + "ray_stride must be >= 1";
+  if (max_beams < 0) return prefix + "max_beams must be >= 0 (0 = no limit)";
+  return "";
+}
+
+void prepareScan(const LaserRays& rays, const RaySelectionOptions& options, PreparedScan* scan) {
+  scan->end_x.clear();
+  scan->end_y.clear();
+  const int stride = std::max(1, options.ray_stride);
+  int hit_index = 0;
+  for (const LaserRay& ray : rays.rays) {
+    if (!ray.hit || !std::isfinite(ray.end_x) || !std::isfinite(ray.end_y)) continue;
+    if (hit_index++ % stride != 0) continue;
+    scan->end_x.push_back(ray.end_x);
+    scan->end_y.push_back(ray.end_y);
+  }
+  const size_t n = scan->size();
+  if (options.max_beams > 0 && n > static_cast<size_t>(options.max_beams)) {
+    const size_t m = static_cast<size_t>(options.max_beams);
+    for (size_t i = 0; i < m; ++i) {  // j >= i, so compacting in place is safe
+      const size_t j = i * n / m;
+      scan->end_x[i] = scan->end_x[j];
+      scan->end_y[i] = scan->end_y[j];
+    }
+    scan->end_x.resize(m);
+    scan->end_y.resize(m);
+  }
+}
+
+// The table is stored with a one-cell border holding the off-map value, (width + 2) x
+// (height + 2), so the scoring loop clamps instead of branching: any point off the map clamps
+// into the border.
+void LikelihoodField::resetGeometry(int width, int height, double resolution_m,
+                                    const geometry::Pose2D& origin, float off_map_log_likelihood) {
+  width_ = width;
+  height_ = height;
+  resolution_m_ = resolution_m;
+  origin_ = origin;
+  origin_cos_ = std::cos(origin.theta);
+  origin_sin_ = std::sin(origin.theta);
+  off_map_ = off_map_log_likelihood;
+  const size_t stride = static_cast<size_t>(width) + 2;
+  table_.assign(stride * (static_cast<size_t>(height) + 2), off_map_log_likelihood);
+}
+
+float LikelihoodField::cellLogLikelihood(int col, int row) const {
+  if (col < 0 || row < 0 || col >= width_ || row >= height_ || table_.empty()) return off_map_;
+  return table_[(static_cast<size_t>(row) + 1) * (width_ + 2) + col + 1];
+}
+
+float LikelihoodField::pointLogLikelihood(double x_m, double y_m) const {
+  if (table_.empty() || !std::isfinite(x_m) || !std::isfinite(y_m)) return off_map_;
+  const double dx = x_m - origin_.x;
+  const double dy = y_m - origin_.y;
+  const double u = (origin_cos_ * dx + origin_sin_ * dy) / resolution_m_;
+  const double v = (-origin_sin_ * dx + origin_cos_ * dy) / resolution_m_;
+  if (!(u >= 0.0 && v >= 0.0 && u < width_ && v < height_)) return off_map_;
+  return cellLogLikelihood(static_cast<int>(u), static_cast<int>(v));
+}
+
+double LikelihoodField::logLikelihood(const PreparedScan& scan,
+                                      const geometry::Pose2D& pose) const {
+  const size_t n = scan.size();
+  if (n == 0) return 0.0;
+  if (table_.empty() || !finitePose(pose)) return static_cast<double>(off_map_) * n;
+
+  // The body pose in grid coordinates (cells, +1 for the border), folded with 1/resolution
+  // into the rotation so a ray costs 4 multiply-adds.
+  const double inv_res = 1.0 / resolution_m_;
+  const double dx = pose.x - origin_.x;
+  const double dy = pose.y - origin_.y;
+  const double gx = origin_cos_ * dx + origin_sin_ * dy;
+  const double gy = -origin_sin_ * dx + origin_cos_ * dy;
+  const double gth = pose.theta - origin_.theta;
+  // Clamp the pose far off the map so float stays exact enough; its points are off the map
+  // anyway (a body more than 1e6 cells away cannot see the map with a finite-range laser).
+  const float px = static_cast<float>(std::clamp(gx * inv_res + 1.0, -1e6, 1e6));
+  const float py = static_cast<float>(std::clamp(gy * inv_res + 1.0, -1e6, 1e6));
+  const float c = static_cast<float>(std::cos(gth) * inv_res);
+  const float s = static_cast<float>(std::sin(gth) * inv_res);
+
+  const float* ex = scan.end_x.data();
+  const float* ey = scan.end_y.data();
+  const float* table = table_.data();
+  const int stride = width_ + 2;
+  const float umax = static_cast<float>(width_ + 1);
+  const float vmax = static_cast<float>(height_ + 1);
+  auto term = [&](size_t i) {
+    const float u = std::min(std::max(px + c * ex[i] - s * ey[i], 0.0f), umax);
+    const float v = std::min(std::max(py + s * ex[i] + c * ey[i], 0.0f), vmax);
+    return table[static_cast<int>(v) * stride + static_cast<int>(u)];
+  };
+  // Four accumulators: float addition is not reassociated by the compiler.
+  float a0 = 0.0f, a1 = 0.0f, a2 = 0.0f, a3 = 0.0f;
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    a0 += term(i);
+    a1 += term(i + 1);
+    a2 += term(i + 2);
+    a3 += term(i + 3);
+  }
+  for (; i < n; ++i) a0 += term(i);
+  return static_cast<double>(a0) + a1 + a2 + a3;
+}
+
+void LikelihoodField::logLikelihoods(const PreparedScan& scan, const ParticleVector& particles,
+                                     std::vector<double>* out) const {
+  out->resize(particles.size());
+  for (size_t i = 0; i < particles.size(); ++i) (*out)[i] = logLikelihood(scan, particles[i].pose);
+}
+
+std::vector<float> squaredDistanceTransform(const std::vector<unsigned char>& occupied, int width,
+                                            int height, int cap_cells) {
+  const size_t cells = static_cast<size_t>(std::max(width, 0)) * std::max(height, 0);
+  std::vector<float> result(cells);
+  if (cells == 0 || occupied.size() < cells) return result;
+  cap_cells = std::max(cap_cells, 0);
+  const float cap = static_cast<float>(cap_cells) + 1.0f;  // > cap: exact below cap (see below)
+  const float cap2 = static_cast<float>(cap_cells) * static_cast<float>(cap_cells);
+
+  // Pass 1, per column: distance (cells) to the nearest occupied cell in the same column,
+  // capped at cap_cells + 1. Capping keeps the values finite and leaves every distance
+  // <= cap_cells exact: any candidate through a capped column costs > cap_cells^2.
+  std::vector<float> g(cells);
+  for (int col = 0; col < width; ++col) {
+    float dist = cap;
+    for (int row = 0; row < height; ++row) {
+      const size_t i = static_cast<size_t>(row) * width + col;
+      dist = occupied[i] ? 0.0f : std::min(dist + 1.0f, cap);
+      g[i] = dist;
+    }
+    dist = cap;
+    for (int row = height - 1; row >= 0; --row) {
+      const size_t i = static_cast<size_t>(row) * width + col;
+      dist = occupied[i] ? 0.0f : std::min(dist + 1.0f, cap);
+      g[i] = std::min(g[i], dist);
+    }
+  }
+  // Pass 2, per row: lower envelope of parabolas over the squared column distances.
+  std::vector<float> f(width);
+  std::vector<int> v(width);
+  std::vector<double> z(static_cast<size_t>(width) + 1);
+  for (int row = 0; row < height; ++row) {
+    float* out = &result[static_cast<size_t>(row) * width];
+    const float* grow = &g[static_cast<size_t>(row) * width];
+    for (int col = 0; col < width; ++col) f[col] = grow[col] * grow[col];
+    distanceTransform1d(f.data(), width, out, v.data(), z.data());
+    for (int col = 0; col < width; ++col) out[col] = std::min(out[col], cap2);
+  }
+  return result;
+}
+
+}  // namespace mbot::slam
