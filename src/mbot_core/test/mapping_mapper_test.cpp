@@ -2,10 +2,13 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include "mbot_core/mapping/log_odds_grid.h"
 #include "mbot_core/mapping/mapper.h"
+#include "mbot_core/slam/laser_rays.h"
+#include "mbot_core/slam/scan_preparation.h"
 
 namespace mbot::mapping {
 namespace {
@@ -187,6 +190,110 @@ TEST(MappingMapper, RepeatedScansClampAtTheGridLimits) {
   EXPECT_FLOAT_EQ(grid.at(2, 0), 10.0f);
   EXPECT_EQ(grid.toOccupancyMap().at(2, 0), kOccupiedCell);
   EXPECT_EQ(grid.toOccupancyMap().at(1, 0), kFreeCell);
+}
+
+// ------------------------------------------------------------------ prepared rays (LaserRays)
+
+slam::LaserRays raysOf(std::vector<slam::LaserRay> rays, int skipped = 0) {
+  slam::LaserRays r;
+  r.rays = std::move(rays);
+  r.rays_skipped = skipped;
+  return r;
+}
+
+// The ray of OneHitRayMatchesLiteralTable, now given in a body frame: the body is at (1, 0.5)
+// facing +y (body x = world y, body y = -world x) and the ray starts off-centre at body
+// (0, 0.5) = world (0.5, 0.5), ending at body (2, -2.5) = world (3.5, 2.5).
+TEST(MappingMapper, IntegrateRaysMatchesLiteralTable) {
+  LogOddsGrid grid = grid5x5();
+  MapperOptions o = mapperOptions();
+  o.max_range_m = 5.0;
+  Mapper mapper(o);
+  const ScanIntegrationStats stats = mapper.integrateRays(
+      {1.0, 0.5, std::acos(0.0)}, raysOf({{0.0f, 0.5f, 2.0f, -2.5f, true}}, 2), &grid);
+  EXPECT_EQ(stats.rays_used, 1);
+  EXPECT_EQ(stats.rays_hit, 1);
+  EXPECT_EQ(stats.rays_skipped, 2);  // carried over from the preparation
+  const float expected[5][5] = {
+      {-1, 0, 0, 0, 0},   // row 0
+      {0, -1, -1, 0, 0},  // row 1
+      {0, 0, 0, 3.5, 0},  // row 2
+      {0, 0, 0, 0, 0},    // row 3
+      {0, 0, 0, 0, 0},    // row 4
+  };
+  expectLogOdds(grid, expected);
+}
+
+TEST(MappingMapper, IntegrateRaysNoReturnRangeLimitsAndRejection) {
+  LogOddsGrid grid = grid5x5();
+  MapperOptions o = mapperOptions();  // max_range_m 3
+  o.min_range_m = 0.5;
+  Mapper mapper(o);
+  const float nan = kNaN;
+  const ScanIntegrationStats stats =
+      mapper.integrateRays({0.5, 0.5, 0.0},
+                           raysOf({
+                               {0.0f, 0.0f, 3.0f, 0.0f, false},  // no return: clears 4 cells
+                               {0.0f, 0.0f, 0.0f, 4.5f, true},   // beyond 3 m: no return at 3 m
+                               {0.0f, 0.0f, 0.3f, 0.0f, true},   // shorter than 0.5 m: skipped
+                               {nan, 0.0f, 1.0f, 1.0f, true},    // non-finite: skipped
+                           }),
+                           &grid);
+  EXPECT_EQ(stats.rays_used, 2);
+  EXPECT_EQ(stats.rays_hit, 0);
+  EXPECT_EQ(stats.rays_skipped, 2);
+  const float expected[5][5] = {
+      {-2, -1, -1, -1, 0},  // row 0
+      {-1, 0, 0, 0, 0},     // row 1
+      {-1, 0, 0, 0, 0},     // row 2
+      {-1, 0, 0, 0, 0},     // row 3
+      {0, 0, 0, 0, 0},      // row 4
+  };
+  expectLogOdds(grid, expected);
+  const slam::LaserRays two = raysOf({{0, 0, 1, 0, true}, {0, 0, 2, 0, true}}, 1);
+  EXPECT_EQ(mapper.integrateRays({NAN, 0.0, 0.0}, two, &grid).rays_skipped, 3);
+  EXPECT_EQ(mapper.integrateRays({0.5, 0.5, 0.0}, two, nullptr).rays_skipped, 3);
+  expectLogOdds(grid, expected);
+}
+
+// integrateScan and ScanPreparer + integrateRays give the same map for a random scan.
+TEST(MappingMapper, IntegrateRaysAgreesWithIntegrateScan) {
+  LogOddsGridOptions go;  // 10 m x 10 m at 0.05 m around the origin
+  LogOddsGrid by_scan(go);
+  LogOddsGrid by_rays(go);
+  MapperOptions mo;
+  mo.min_range_m = 0.2;
+  Mapper mapper(mo);
+  slam::ScanPreparationOptions po;
+  po.min_range_m = mo.min_range_m;
+  po.max_range_m = mo.max_range_m;
+  const slam::ScanPreparer prep(po);
+
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> range(0.0f, 8.0f);
+  slam::LaserScan scan;
+  scan.angle_min = -M_PI;
+  scan.angle_increment = 2.0 * M_PI / 360;
+  scan.range_min = 0.15;
+  scan.range_max = 7.0;
+  for (int i = 0; i < 360; ++i) scan.ranges.push_back(i % 17 == 0 ? kInf : range(rng));
+  const geometry::Pose2D laser{0.37, -1.21, 2.5};
+  const ScanIntegrationStats a =
+      mapper.integrateScan(laser, scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
+                           scan.range_max, &by_scan);
+  slam::LaserRays rays;
+  prep.prepare(scan, {}, 0.0, nullptr, &rays);
+  const ScanIntegrationStats b = mapper.integrateRays(laser, rays, &by_rays);
+  EXPECT_EQ(a.rays_used, b.rays_used);
+  EXPECT_EQ(a.rays_hit, b.rays_hit);
+  EXPECT_EQ(a.rays_skipped, b.rays_skipped);
+  int differing = 0;
+  for (int row = 0; row < go.height_cells; ++row) {
+    for (int col = 0; col < go.width_cells; ++col) {
+      if (by_scan.at(col, row) != by_rays.at(col, row)) ++differing;
+    }
+  }
+  EXPECT_EQ(differing, 0);
 }
 
 }  // namespace

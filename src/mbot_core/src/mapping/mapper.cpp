@@ -65,20 +65,71 @@ ScanIntegrationStats Mapper::integrateScan(const geometry::Pose2D& laser_pose_in
     grid->worldToCell(laser_pose_in_map.x + length * std::cos(bearing),
                       laser_pose_in_map.y + length * std::sin(bearing), &end_col, &end_row);
 
-    bresenhamLine(laser_col, laser_row, end_col, end_row, &ray_cells_);
-    // update() ignores out-of-grid cells, which clips the ray. The line is at most
-    // max_range_m / resolution cells long, so walking its off-grid part is cheap.
-    const size_t n_free = hit ? ray_cells_.size() - 1 : ray_cells_.size();
-    for (size_t k = 0; k < n_free; ++k) {
-      grid->update(ray_cells_[k].first, ray_cells_[k].second, options_.l_free);
-    }
-    if (hit) {
-      grid->update(end_col, end_row, options_.l_occ);
-      ++stats.rays_hit;
-    }
+    traceRay(laser_col, laser_row, end_col, end_row, hit, grid);
+    if (hit) ++stats.rays_hit;
     ++stats.rays_used;
   }
   return stats;
+}
+
+ScanIntegrationStats Mapper::integrateRays(const geometry::Pose2D& body_pose_in_map,
+                                           const slam::LaserRays& rays, LogOddsGrid* grid) {
+  ScanIntegrationStats stats;
+  const bool pose_ok = std::isfinite(body_pose_in_map.x) && std::isfinite(body_pose_in_map.y) &&
+                       std::isfinite(body_pose_in_map.theta);
+  if (grid == nullptr || !pose_ok) {
+    stats.rays_skipped = static_cast<int>(rays.rays.size()) + rays.rays_skipped;
+    return stats;
+  }
+  stats.rays_skipped = rays.rays_skipped;
+  const double c = std::cos(body_pose_in_map.theta);
+  const double s = std::sin(body_pose_in_map.theta);
+  const double px = body_pose_in_map.x;
+  const double py = body_pose_in_map.y;
+  for (const slam::LaserRay& ray : rays.rays) {
+    if (!std::isfinite(ray.origin_x) || !std::isfinite(ray.origin_y) || !std::isfinite(ray.end_x) ||
+        !std::isfinite(ray.end_y)) {
+      ++stats.rays_skipped;
+      continue;
+    }
+    double dx = static_cast<double>(ray.end_x) - ray.origin_x;
+    double dy = static_cast<double>(ray.end_y) - ray.origin_y;
+    const double length = std::hypot(dx, dy);
+    if (length < options_.min_range_m - kRangeSlackM) {
+      ++stats.rays_skipped;
+      continue;
+    }
+    bool hit = ray.hit;
+    if (length > options_.max_range_m + kRangeSlackM) {  // as integrateScan: beyond = no return
+      dx *= options_.max_range_m / length;
+      dy *= options_.max_range_m / length;
+      hit = false;
+    }
+    const double ox = px + c * ray.origin_x - s * ray.origin_y;
+    const double oy = py + s * ray.origin_x + c * ray.origin_y;
+    int origin_col = 0;
+    int origin_row = 0;
+    int end_col = 0;
+    int end_row = 0;
+    grid->worldToCell(ox, oy, &origin_col, &origin_row);
+    grid->worldToCell(ox + c * dx - s * dy, oy + s * dx + c * dy, &end_col, &end_row);
+    traceRay(origin_col, origin_row, end_col, end_row, hit, grid);
+    if (hit) ++stats.rays_hit;
+    ++stats.rays_used;
+  }
+  return stats;
+}
+
+void Mapper::traceRay(int origin_col, int origin_row, int end_col, int end_row, bool hit,
+                      LogOddsGrid* grid) {
+  bresenhamLine(origin_col, origin_row, end_col, end_row, &ray_cells_);
+  // update() ignores out-of-grid cells, which clips the ray. The line is at most
+  // max_range_m / resolution cells long, so walking its off-grid part is cheap.
+  const size_t n_free = hit ? ray_cells_.size() - 1 : ray_cells_.size();
+  for (size_t k = 0; k < n_free; ++k) {
+    grid->update(ray_cells_[k].first, ray_cells_[k].second, options_.l_free);
+  }
+  if (hit) grid->update(end_col, end_row, options_.l_occ);
 }
 
 }  // namespace mbot::mapping

@@ -7,6 +7,7 @@
 
 #include "mbot_core/geometry/pose2d.h"
 #include "mbot_core/mapping/log_odds_grid.h"
+#include "mbot_core/slam/laser_rays.h"
 
 namespace mbot::mapping {
 
@@ -31,6 +32,8 @@ struct ScanIntegrationStats {
 
 class Mapper {
  public:
+  static constexpr double kRangeSlackM = 1e-4;
+
   // `options` must be valid; throws std::invalid_argument with validate()'s message otherwise.
   explicit Mapper(const MapperOptions& options);
 
@@ -52,7 +55,25 @@ class Mapper {
                                      double angle_increment, double range_min, double range_max,
                                      LogOddsGrid* grid);
 
+  // Integrates a prepared scan (slam::ScanPreparer, whose options carry the same min/max range
+  // rules; give both the same values). Every ray is transformed from the body frame at
+  // rays.stamp_s to the map by body_pose_in_map (base_link in the grid's frame at that time)
+  // and traced with the same rules as integrateScan: the Bresenham cells from the origin's cell
+  // to the end's cell get l_free, except that a hit's end cell gets l_occ instead; a non-hit
+  // ray clears its end cell too. Cells outside the grid are ignored. The segment lengths are
+  // re-checked against this mapper's limits (with kRangeSlackM for the float storage): a ray
+  // longer than max_range_m is shortened to it and becomes a no-return ray, one shorter than
+  // min_range_m is skipped; this also bounds the work per ray. rays_skipped =
+  // rays.rays_skipped plus skipped rays (too short, non-finite coordinates); a non-finite pose
+  // or a null grid rejects the whole scan (every ray, and rays.rays_skipped, counted).
+  ScanIntegrationStats integrateRays(const geometry::Pose2D& body_pose_in_map,
+                                     const slam::LaserRays& rays, LogOddsGrid* grid);
+
  private:
+  // The shared inverse sensor model for one ray between two cells (see integrateScan).
+  void traceRay(int origin_col, int origin_row, int end_col, int end_row, bool hit,
+                LogOddsGrid* grid);
+
   const MapperOptions options_;
   std::vector<std::pair<int, int>> ray_cells_;  // reused across rays and scans
 };
