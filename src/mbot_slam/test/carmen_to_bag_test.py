@@ -15,6 +15,7 @@ import unittest
 import numpy as np
 import rosbag
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 SCRIPTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'scripts')
 sys.path.insert(0, SCRIPTS)
 import carmen_to_bag  # noqa: E402
