@@ -12,7 +12,8 @@ corrected path, so they are no raw odometry, and their stamps share the degenera
 the FLASER lines); PARAM, NEFF, comments and other lines are ignored. A malformed FLASER line is
 reported with its line number and dropped.
 
-Bag contents, one set per FLASER line, all stamped with the scan time:
+Bag contents, one set per FLASER line, all stamped with the scan time (recorded at that time, the
+scan 0.1 ms later so that it comes after its odometry):
   /tf            tf2_msgs/TFMessage   odom -> base_link (the odometry pose)
   /odom          nav_msgs/Odometry    frame odom, child base_link; twist from the pose difference to
                                       the previous scan, expressed in base_link
@@ -66,6 +67,9 @@ from sensor_msgs.msg import LaserScan
 from tf2_msgs.msg import TFMessage
 
 RANGE_MIN_M = 0.05
+# The scan's bag (record) time is its stamp plus this, so that readers get the odometry of the
+# scan's stamp first: rosbag::View orders messages of equal record time arbitrarily.
+SCAN_RECORD_DELAY = rospy.Duration(0, 100000)  # 0.1 ms
 
 
 class Scans:
@@ -253,7 +257,7 @@ def write_bag(path, scans, stamps, odom, ground_truth, range_max_m, no_return_m)
                           stamp)
             scan = laser_scan(stamp, ranges, range_max_m, no_return_m)
             no_returns += sum(1 for r in scan.ranges if math.isinf(r))
-            bag.write('/scan', scan, stamp)
+            bag.write('/scan', scan, stamp + SCAN_RECORD_DELAY)
     return no_returns
 
 

@@ -137,7 +137,8 @@ class CarmenToBagTest(unittest.TestCase):
         for i, (scan, t) in enumerate(topics['/scan']):
             self.assertEqual(scan.header.frame_id, 'laser')
             self.assertAlmostEqual(scan.header.stamp.to_sec(), stamps[i], places=6)
-            self.assertAlmostEqual(t.to_sec(), stamps[i], places=6)
+            # recorded 0.1 ms after its stamp, so that its odometry comes first
+            self.assertAlmostEqual(t.to_sec() - stamps[i], 1e-4, places=7)
             self.assertEqual(len(scan.ranges), 181)
             self.assertAlmostEqual(scan.angle_min, -math.pi / 2, places=6)
             self.assertAlmostEqual(scan.angle_increment, math.pi / 180, places=6)
@@ -177,6 +178,15 @@ class CarmenToBagTest(unittest.TestCase):
             self.assertAlmostEqual(tr.header.stamp.to_sec(), stamps[i], places=6)
             self.assertPose((tr.transform.translation.x, tr.transform.translation.y,
                              yaw_of(tr.transform.rotation)), odom_pose(i))
+        # In bag order, each scan comes after the odometry tf of its own stamp.
+        with rosbag.Bag(self.path('out.bag')) as bag:
+            order = [(topic, msg) for topic, msg, _ in bag.read_messages()]
+        last_tf = None
+        for topic, msg in order:
+            if topic == '/tf':
+                last_tf = msg.transforms[0].header.stamp
+            elif topic == '/scan':
+                self.assertEqual(last_tf, msg.header.stamp)
         static = topics['/tf_static'][0][0].transforms
         self.assertEqual(len(static), 1)
         self.assertEqual((static[0].header.frame_id, static[0].child_frame_id),
