@@ -14,6 +14,8 @@
   <arg name="port" default="/tmp/mbot_sim_lcm" doc="where the simulated Pico's data port appears"/>
   <arg name="odometry_mode" default="gyrodometry" doc="encoder | gyro | gyrodometry"/>
   <arg name="rviz_config" default="$(find mbot_bringup)/rviz/mbot.rviz"/>
+  <arg name="map_to_odom" default="true"
+       doc="publish a static map -> odom at the start pose (false when SLAM publishes it)"/>
 
   <param name="use_sim_time" value="true"/>
 
@@ -33,7 +35,7 @@
     <arg name="odometry_mode" value="$(arg odometry_mode)"/>
   </include>
 
-  <node pkg="tf2_ros" type="static_transform_publisher" name="map_to_odom"
+  <node if="$(arg map_to_odom)" pkg="tf2_ros" type="static_transform_publisher" name="map_to_odom"
         args="$(arg x) $(arg y) 0 $(arg yaw) 0 0 map odom"/>
 
   <node unless="$(arg headless)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>

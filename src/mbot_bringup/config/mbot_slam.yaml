@@ -1,0 +1,66 @@
+# mbot_slam: occupancy-grid SLAM with Monte Carlo localization (seed report II-B). Flat keys (the
+# same names as dynamic_reconfigure's, cfg/Slam.cfg); every key is checked at start-up, an unknown
+# or out-of-range one stops the node with a message naming it. The offline runner
+# (slam_offline --config) reads this same file.
+
+# --- start-up only ------------------------------------------------------------------------------
+mode: slam                  # slam | localization (needs map_file) | mapping (odometry poses)
+map_file: ""                # localization: a map_server YAML
+map_frame: map
+odom_frame: odom
+base_frame: base_link
+seed: 1                     # particle filter random seed
+publish_tf: true            # map -> odom (REP 105)
+map_publish_period_s: 1.0   # /map (latched) at most this often
+transform_tolerance_s: 0.1  # map -> odom is stamped this far in the future, as amcl does
+scan_wait_s: 0.5            # how long a scan may wait for odometry tf to reach its last ray
+# The map being built (slam, mapping): fixed size, does not grow.
+grid_width_m: 20.0
+grid_height_m: 20.0
+grid_resolution_m: 0.05
+grid_origin_x_m: -10.0      # world position of the grid's lower-left corner
+grid_origin_y_m: -10.0
+min_log_odds: -10.0         # cells are clamped to [min, max]
+max_log_odds: 10.0
+# Where the robot starts in the map frame (slam/mapping: the map's frame is placed by it).
+initial_x_m: 0.0
+initial_y_m: 0.0
+initial_yaw_rad: 0.0
+# Scans: rays beyond max_range_m are "no return" (they clear space but mark nothing).
+max_range_m: 5.0
+min_range_m: 0.15
+deskew: true                # place each ray at the pose of its own time (odometry)
+
+# --- live (rosrun rqt_reconfigure rqt_reconfigure, or dynamic_reconfigure's dynparam) -------------
+global_localization: false  # localization: start uniformly over the map's free space
+initial_std_xy_m: 0.0       # spread of the first particle cloud around the initial pose
+initial_std_theta_rad: 0.0
+num_particles: 1000
+# Action model (seed Eq. 7-8, Table VI): variance k1 |rotation|, k2 |translation|.
+k1: 0.005
+k2: 0.001
+min_dist_m: 0.00025         # gates: particles move only past these increments
+min_theta_rad: 0.002
+min_std_xy_m: 0.0           # noise floors per update (0 = the seed's model)
+min_std_theta_rad: 0.0
+# Particle filter.
+resample_ess_ratio: 1.0     # resample when ESS < ratio * N (1 = every update, as the seed)
+alpha_slow: 0.001           # augmented MCL (localization with a known map): random particles
+alpha_fast: 0.1             #   when the short-term likelihood drops below the long-term one
+estimate_top_fraction: 1.0  # pose from the best fraction of the particles
+# Sensor model: simplified (seed Algorithm 2, log odds) | gaussian (likelihood field).
+sensor_model: simplified
+zeta: 0.5                   # simplified: weight of a diagonal neighbour's log odds
+temperature: 8.0            # simplified: log odds per nat of log-likelihood
+sigma_hit_m: 0.1            # gaussian
+z_hit: 0.9
+z_rand: 0.1
+max_dist_m: 1.0
+laser_range_max_m: 12.0
+ray_stride: 1               # score every n-th hit ray
+max_beams: 0                # at most this many rays per scan (0 = all)
+# Mapping (seed II-B-1): log odds added per ray.
+l_occ: 3.5
+l_free: -1.0
+map_update_min_dist_m: 0.0  # slam: map a scan only after this much motion (0 = every scan)
+map_update_min_angle_rad: 0.0

@@ -1,0 +1,147 @@
+// The SLAM system of seed report II-B-3 (Fig. 5): Monte Carlo localization against an occupancy
+// grid that is built from the localized poses, in one of three modes. ROS-free: the mbot_slam
+// node and the offline bag runner both drive this class, so a bag replayed offline runs exactly
+// the code the robot runs.
+//
+//   kSlam          every scan: MCL update against the map built so far (from the odometry
+//                  increment since the last scan), then the scan is integrated into the map at
+//                  the new estimate. The first scan is mapped at the initial pose.
+//   kLocalization  MCL against a known map (setKnownMap()); the map never changes.
+//   kMapping       no MCL: the pose is the initial pose composed with the odometry since the
+//                  first scan (map = odom up to that offset), and every scan is mapped there.
+//                  For checking odometry and the mapper, or mapping with a better pose source.
+//
+// Poses: `odom` is base_link in the odom frame at the scan's reference time (rays.stamp_s);
+// the estimate is base_link in the map frame; mapToOdom() = estimate (+) odom^-1 (REP 105).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "mbot_core/geometry/pose2d.h"
+#include "mbot_core/mapping/log_odds_grid.h"
+#include "mbot_core/mapping/mapper.h"
+#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/slam/laser_rays.h"
+#include "mbot_core/slam/particle_filter.h"
+#include "mbot_core/slam/sensor_model.h"
+
+namespace mbot::slam {
+
+enum class SlamMode { kSlam, kLocalization, kMapping };
+enum class SensorModelType { kSimplified, kGaussian };
+
+// "slam" / "localization" / "mapping" and "simplified" / "gaussian"; false for other names.
+bool parseSlamMode(const std::string& name, SlamMode* mode);
+std::string slamModeName(SlamMode mode);
+bool parseSensorModelType(const std::string& name, SensorModelType* type);
+std::string sensorModelTypeName(SensorModelType type);
+
+struct SlamSystemOptions {
+  SlamMode mode = SlamMode::kSlam;
+  // The grid being built (kSlam, kMapping); fixed size, it does not grow.
+  mapping::LogOddsGridOptions grid;
+  mapping::MapperOptions mapper;
+  ParticleFilterOptions filter;
+  SensorModelType sensor_model = SensorModelType::kSimplified;
+  SimplifiedLikelihoodFieldOptions simplified;
+  GaussianLikelihoodFieldOptions gaussian;
+  // Where the robot starts in the map frame, and the spread of the first particle cloud.
+  geometry::Pose2D initial_pose;
+  double initial_std_xy_m = 0.0;
+  double initial_std_theta_rad = 0.0;
+  // kLocalization: start uniformly over the known map's free space instead of at initial_pose.
+  bool global_localization = false;
+  // kSlam: scans are mapped only when the estimate moved this far since the last mapped scan
+  // (0 = every scan, the seed's choice). Keeps a robot standing still from burning its own
+  // noise into the map.
+  double map_update_min_dist_m = 0.0;
+  double map_update_min_angle_rad = 0.0;
+
+  // Empty when valid, else a message naming the first bad field (prefix + field name).
+  std::string validate(const std::string& prefix = "") const;
+};
+
+struct SlamUpdate {
+  bool localized = false;  // MCL ran (kSlam / kLocalization, past the action model's gates)
+  bool mapped = false;     // the scan was integrated into the map
+  geometry::Pose2D pose;   // the estimate after this scan (map frame)
+  UpdateResult filter;     // the MCL step's details (when localized)
+  mapping::ScanIntegrationStats mapping;
+};
+
+class SlamSystem {
+ public:
+  // `options` must be valid; throws std::invalid_argument with validate()'s message otherwise.
+  // All randomness is seeded from `seed`.
+  SlamSystem(const SlamSystemOptions& options, uint64_t seed);
+  ~SlamSystem();
+
+  const SlamSystemOptions& options() const { return options_; }
+
+  // kLocalization's map. Returns false with *error when the map is unusable (empty, no free
+  // cell); the system keeps its previous map. Initializes the particles (initial_pose or
+  // global_localization).
+  bool setKnownMap(const mapping::OccupancyMap& map, std::string* error);
+  bool hasMap() const;
+
+  // One scan with the odometry pose at its reference time. Rays with no finite geometry must
+  // already be filtered (prepareScan does). A non-finite odometry pose skips the scan.
+  SlamUpdate update(const geometry::Pose2D& odom, const LaserRays& rays);
+
+  // rviz "2D Pose Estimate": a new Gaussian cloud (kSlam / kLocalization); in kMapping the pose
+  // jumps there. The odometry reference is kept, so the next scan moves the cloud by the motion
+  // since the last one.
+  void setPose(const geometry::Pose2D& pose_in_map, double std_xy_m, double std_theta_rad);
+  // Spreads the particles over the free space of the map (known map, or the map built so far).
+  bool initializeGlobal();
+  // Forgets the map being built (kSlam / kMapping) and restarts at initial_pose.
+  void reset();
+
+  // Changes the tunable parts live (dynamic_reconfigure): action and sensor models, filter,
+  // mapper log odds, particle count. The mode, the grid geometry and the initial pose are
+  // start-up only (they are ignored here). Returns false with *error for invalid options.
+  bool setTunableOptions(const SlamSystemOptions& options, std::string* error);
+
+  geometry::Pose2D pose() const { return pose_; }
+  // map -> odom from the latest estimate and the odometry of the same scan (identity before the
+  // first scan, or initial_pose in kMapping).
+  geometry::Pose2D mapToOdom() const { return map_to_odom_; }
+  const ParticleVector& particles() const;
+  int scansProcessed() const { return scans_; }
+
+  // The current map: the known map (kLocalization) or the grid built so far.
+  mapping::OccupancyMap map() const;
+  const mapping::LogOddsGrid* grid() const { return grid_.get(); }
+  // Bumped every time the map changes (for throttled publishing).
+  uint64_t mapVersion() const { return map_version_; }
+
+ private:
+  void rebuildSensorModel();
+  const LikelihoodField& sensorModel() const;
+  void refreshSensorMap();
+
+  SlamSystemOptions options_;
+  uint64_t seed_;
+  std::unique_ptr<ParticleFilter> filter_;
+  std::unique_ptr<mapping::Mapper> mapper_;
+  std::unique_ptr<mapping::LogOddsGrid> grid_;
+  std::unique_ptr<SimplifiedLikelihoodField> simplified_;
+  std::unique_ptr<GaussianLikelihoodField> gaussian_;
+  mapping::OccupancyMap known_map_;
+  bool have_known_map_ = false;
+  bool sensor_map_stale_ = true;
+  geometry::Pose2D pose_;
+  geometry::Pose2D map_to_odom_;
+  bool have_last_mapped_ = false;
+  geometry::Pose2D last_mapped_pose_;
+  bool have_first_odom_ = false;
+  geometry::Pose2D first_odom_;      // kMapping: odometry at the first scan (or last setPose)
+  geometry::Pose2D mapping_origin_;  // kMapping: map pose of the robot at first_odom_
+  geometry::Pose2D last_odom_;       // odometry of the last scan
+  int scans_ = 0;
+  uint64_t map_version_ = 0;
+};
+
+}  // namespace mbot::slam

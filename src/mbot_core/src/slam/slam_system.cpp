@@ -1,0 +1,287 @@
+#include "mbot_core/slam/slam_system.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "mbot_core/geometry/angles.h"
+
+namespace mbot::slam {
+namespace {
+
+bool finitePose(const geometry::Pose2D& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+}
+
+}  // namespace
+
+bool parseSlamMode(const std::string& name, SlamMode* mode) {
+  if (name == "slam") {
+    *mode = SlamMode::kSlam;
+  } else if (name == "localization") {
+    *mode = SlamMode::kLocalization;
+  } else if (name == "mapping") {
+    *mode = SlamMode::kMapping;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::string slamModeName(SlamMode mode) {
+  switch (mode) {
+    case SlamMode::kSlam:
+      return "slam";
+    case SlamMode::kLocalization:
+      return "localization";
+    case SlamMode::kMapping:
+      return "mapping";
+  }
+  return "?";
+}
+
+bool parseSensorModelType(const std::string& name, SensorModelType* type) {
+  if (name == "simplified") {
+    *type = SensorModelType::kSimplified;
+  } else if (name == "gaussian") {
+    *type = SensorModelType::kGaussian;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::string sensorModelTypeName(SensorModelType type) {
+  return type == SensorModelType::kSimplified ? "simplified" : "gaussian";
+}
+
+std::string SlamSystemOptions::validate(const std::string& prefix) const {
+  std::string e = grid.validate(prefix);
+  if (e.empty()) e = mapper.validate(prefix);
+  if (e.empty()) e = filter.validate(prefix);
+  if (e.empty()) e = simplified.validate(prefix);
+  if (e.empty()) e = gaussian.validate(prefix);
+  if (!e.empty()) return e;
+  if (!finitePose(initial_pose)) return prefix + "initial_pose must be finite";
+  if (!(initial_std_xy_m >= 0.0 && initial_std_xy_m < 1e3)) {
+    return prefix + "initial_std_xy_m must be in [0, 1000)";
+  }
+  if (!(initial_std_theta_rad >= 0.0 && initial_std_theta_rad <= 10.0)) {
+    return prefix + "initial_std_theta_rad must be in [0, 10]";
+  }
+  if (!(map_update_min_dist_m >= 0.0 && map_update_min_dist_m < 1e3)) {
+    return prefix + "map_update_min_dist_m must be in [0, 1000)";
+  }
+  if (!(map_update_min_angle_rad >= 0.0 && map_update_min_angle_rad <= 10.0)) {
+    return prefix + "map_update_min_angle_rad must be in [0, 10]";
+  }
+  return "";
+}
+
+SlamSystem::SlamSystem(const SlamSystemOptions& options, uint64_t seed)
+    : options_(options), seed_(seed) {
+  const std::string error = options.validate();
+  if (!error.empty()) throw std::invalid_argument(error);
+  filter_ = std::make_unique<ParticleFilter>(options_.filter, seed_);
+  mapper_ = std::make_unique<mapping::Mapper>(options_.mapper);
+  if (options_.mode != SlamMode::kLocalization) {
+    grid_ = std::make_unique<mapping::LogOddsGrid>(options_.grid);
+  }
+  rebuildSensorModel();
+  reset();
+}
+
+SlamSystem::~SlamSystem() = default;
+
+void SlamSystem::rebuildSensorModel() {
+  simplified_ = std::make_unique<SimplifiedLikelihoodField>(options_.simplified);
+  gaussian_ = std::make_unique<GaussianLikelihoodField>(options_.gaussian);
+  sensor_map_stale_ = true;
+  refreshSensorMap();
+}
+
+const LikelihoodField& SlamSystem::sensorModel() const {
+  if (options_.sensor_model == SensorModelType::kSimplified) return *simplified_;
+  return *gaussian_;
+}
+
+void SlamSystem::refreshSensorMap() {
+  if (!sensor_map_stale_) return;
+  if (have_known_map_) {
+    if (options_.sensor_model == SensorModelType::kSimplified) {
+      simplified_->setMap(known_map_);
+    } else {
+      gaussian_->setMap(known_map_);
+    }
+  } else if (grid_ && scans_ > 0) {
+    if (options_.sensor_model == SensorModelType::kSimplified) {
+      simplified_->setMap(*grid_);
+    } else {
+      gaussian_->setMap(*grid_);
+    }
+  } else {
+    return;  // nothing to score against yet
+  }
+  sensor_map_stale_ = false;
+}
+
+bool SlamSystem::setKnownMap(const mapping::OccupancyMap& map, std::string* error) {
+  if (map.width <= 0 || map.height <= 0 ||
+      map.cells.size() != static_cast<size_t>(map.width) * map.height ||
+      !(map.resolution_m > 0.0)) {
+    if (error) *error = "the map is empty or malformed";
+    return false;
+  }
+  ParticleFilter probe(options_.filter, seed_);
+  if (probe.setFreeSpace(map) == 0) {
+    if (error) *error = "the map has no free cell to localize in";
+    return false;
+  }
+  known_map_ = map;
+  have_known_map_ = true;
+  filter_->setFreeSpace(known_map_);
+  sensor_map_stale_ = true;
+  refreshSensorMap();
+  ++map_version_;
+  if (options_.global_localization) {
+    initializeGlobal();
+  } else {
+    filter_->initializeAroundPose(options_.initial_pose, options_.initial_std_xy_m,
+                                  options_.initial_std_xy_m, options_.initial_std_theta_rad);
+    pose_ = options_.initial_pose;
+  }
+  return true;
+}
+
+bool SlamSystem::hasMap() const { return have_known_map_ || (grid_ && scans_ > 0); }
+
+void SlamSystem::reset() {
+  if (grid_) grid_ = std::make_unique<mapping::LogOddsGrid>(options_.grid);
+  scans_ = 0;
+  have_last_mapped_ = false;
+  have_first_odom_ = false;
+  pose_ = options_.initial_pose;
+  map_to_odom_ = options_.mode == SlamMode::kMapping ? options_.initial_pose : geometry::Pose2D{};
+  filter_->actionModel().reset();
+  filter_->initializeAroundPose(options_.initial_pose, options_.initial_std_xy_m,
+                                options_.initial_std_xy_m, options_.initial_std_theta_rad);
+  if (!have_known_map_) sensor_map_stale_ = true;
+  ++map_version_;
+}
+
+void SlamSystem::setPose(const geometry::Pose2D& pose_in_map, double std_xy_m,
+                         double std_theta_rad) {
+  if (!finitePose(pose_in_map)) return;
+  if (options_.mode == SlamMode::kMapping) {
+    // From now on the pose is pose_in_map composed with the odometry since the last scan.
+    mapping_origin_ = pose_in_map;
+    if (have_first_odom_) first_odom_ = last_odom_;
+    pose_ = pose_in_map;
+    if (have_first_odom_) map_to_odom_ = geometry::compose(pose_, geometry::inverse(last_odom_));
+    return;
+  }
+  filter_->initializeAroundPose(pose_in_map, std_xy_m, std_xy_m, std_theta_rad);
+  pose_ = pose_in_map;
+}
+
+bool SlamSystem::initializeGlobal() {
+  if (options_.mode == SlamMode::kMapping) return false;
+  if (!have_known_map_) {
+    if (!grid_ || scans_ == 0 || filter_->setFreeSpace(*grid_) == 0) return false;
+  }
+  return filter_->initializeUniform();
+}
+
+bool SlamSystem::setTunableOptions(const SlamSystemOptions& options, std::string* error) {
+  SlamSystemOptions next = options_;
+  next.mapper = options.mapper;
+  next.filter = options.filter;
+  next.sensor_model = options.sensor_model;
+  next.simplified = options.simplified;
+  next.gaussian = options.gaussian;
+  next.map_update_min_dist_m = options.map_update_min_dist_m;
+  next.map_update_min_angle_rad = options.map_update_min_angle_rad;
+  next.global_localization = options.global_localization;
+  next.initial_std_xy_m = options.initial_std_xy_m;
+  next.initial_std_theta_rad = options.initial_std_theta_rad;
+  const std::string e = next.validate();
+  if (!e.empty()) {
+    if (error) *error = e;
+    return false;
+  }
+  const bool filter_changed =
+      next.filter.action.k1 != options_.filter.action.k1 ||
+      next.filter.action.k2 != options_.filter.action.k2 ||
+      next.filter.action.min_dist_m != options_.filter.action.min_dist_m ||
+      next.filter.action.min_theta_rad != options_.filter.action.min_theta_rad ||
+      next.filter.action.min_std_xy_m != options_.filter.action.min_std_xy_m ||
+      next.filter.action.min_std_theta_rad != options_.filter.action.min_std_theta_rad ||
+      next.filter.resample_ess_ratio != options_.filter.resample_ess_ratio ||
+      next.filter.alpha_slow != options_.filter.alpha_slow ||
+      next.filter.alpha_fast != options_.filter.alpha_fast ||
+      next.filter.estimate_top_fraction != options_.filter.estimate_top_fraction;
+  options_ = next;
+  if (filter_changed) filter_->setOptions(options_.filter);
+  if (filter_->numParticles() != options_.filter.num_particles) {
+    filter_->setNumParticles(options_.filter.num_particles);
+  }
+  mapper_ = std::make_unique<mapping::Mapper>(options_.mapper);
+  rebuildSensorModel();
+  return true;
+}
+
+const ParticleVector& SlamSystem::particles() const { return filter_->particles(); }
+
+mapping::OccupancyMap SlamSystem::map() const {
+  if (have_known_map_) return known_map_;
+  if (grid_) return grid_->toOccupancyMap();
+  return mapping::OccupancyMap{};
+}
+
+SlamUpdate SlamSystem::update(const geometry::Pose2D& odom, const LaserRays& rays) {
+  SlamUpdate out;
+  out.pose = pose_;
+  if (!finitePose(odom)) return out;
+
+  if (options_.mode == SlamMode::kMapping) {
+    if (!have_first_odom_) {
+      first_odom_ = odom;
+      mapping_origin_ = options_.initial_pose;
+      have_first_odom_ = true;
+    }
+    pose_ = geometry::compose(mapping_origin_, geometry::between(first_odom_, odom));
+  } else if (!hasMap()) {
+    // kSlam, first scan: nothing to localize against. It is mapped at the initial pose and
+    // becomes the odometry reference of the next MCL step.
+    if (options_.mode == SlamMode::kLocalization) return out;  // no map yet: wait for one
+    filter_->actionModel().updateOdometry(odom);
+  } else {
+    refreshSensorMap();
+    out.filter = filter_->update(odom, rays, sensorModel());
+    out.localized = out.filter.updated;
+    pose_ = filter_->estimate();
+  }
+  map_to_odom_ = geometry::compose(pose_, geometry::inverse(odom));
+  last_odom_ = odom;
+  out.pose = pose_;
+
+  if (grid_) {
+    bool map_it = true;
+    if (have_last_mapped_ && options_.mode == SlamMode::kSlam) {
+      const geometry::Pose2D d = geometry::between(last_mapped_pose_, pose_);
+      map_it = std::hypot(d.x, d.y) >= options_.map_update_min_dist_m ||
+               std::abs(d.theta) >= options_.map_update_min_angle_rad;
+    }
+    if (map_it) {
+      out.mapping = mapper_->integrateRays(pose_, rays, grid_.get());
+      out.mapped = true;
+      last_mapped_pose_ = pose_;
+      have_last_mapped_ = true;
+      sensor_map_stale_ = true;
+      ++map_version_;
+    }
+  }
+  ++scans_;
+  return out;
+}
+
+}  // namespace mbot::slam

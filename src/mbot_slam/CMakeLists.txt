@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.10)
+project(mbot_slam)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(catkin REQUIRED COMPONENTS roscpp rosbag sensor_msgs nav_msgs geometry_msgs std_srvs
+             tf2 tf2_ros tf2_msgs tf2_geometry_msgs dynamic_reconfigure mbot_core mbot_msgs
+             mbot_ros_common)
+
+generate_dynamic_reconfigure_options(cfg/Slam.cfg)
+catkin_package()
+
+# ROS types but no roscore: shared by the node and the offline runner.
+add_library(mbot_slam_pipeline src/slam_params.cpp src/slam_pipeline.cpp)
+target_include_directories(mbot_slam_pipeline PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(mbot_slam_pipeline PUBLIC ${catkin_LIBRARIES})
+target_compile_options(mbot_slam_pipeline PRIVATE -Wall -Wextra -Werror)
+add_dependencies(mbot_slam_pipeline ${catkin_EXPORTED_TARGETS})
+
+add_executable(slam_offline src/slam_offline.cpp)
+target_link_libraries(slam_offline mbot_slam_pipeline)
+target_compile_options(slam_offline PRIVATE -Wall -Wextra -Werror)
+
+add_executable(mbot_slam src/slam_node.cpp src/slam_node_main.cpp)
+target_link_libraries(mbot_slam mbot_slam_pipeline)
+target_compile_options(mbot_slam PRIVATE -Wall -Wextra -Werror)
+add_dependencies(mbot_slam ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+
+catkin_install_python(PROGRAMS scripts/waypoint_drive.py scripts/record_bags.py
+                      scripts/carmen_to_bag.py scripts/eval_slam.py scripts/sweep_slam.py
+                      scripts/slam_tum.py
+                      DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # The rosbag tools (no roscore needed).
+  add_rostest(test/carmen_to_bag.test)
+  add_rostest(test/eval_slam.test)
+  add_rostest(test/sweep_slam.test)
+endif()
+install(TARGETS mbot_slam slam_offline RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

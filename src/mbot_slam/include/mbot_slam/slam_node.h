@@ -1,0 +1,67 @@
+// The mbot_slam node: SlamPipeline on live topics and tf (interface in slam_node_main.cpp).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_srvs/Empty.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "mbot_msgs/SaveMap.h"
+#include "mbot_slam/SlamConfig.h"
+#include "mbot_slam/slam_params.h"
+#include "mbot_slam/slam_pipeline.h"
+
+namespace mbot_slam {
+
+// Reads and checks the private parameters; false with *error naming the key.
+bool loadNodeOptions(const ros::NodeHandle& pnh, SlamNodeOptions* options, std::string* error);
+
+class SlamNode {
+ public:
+  SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const SlamNodeOptions& options);
+  // Loads the map (localization) and starts the topics; false with *error (naming the file).
+  bool start(std::string* error);
+
+ private:
+  void onScan(const sensor_msgs::LaserScan::ConstPtr& scan);
+  void onTimer(const ros::TimerEvent&);
+  void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg);
+  bool onSaveMap(mbot_msgs::SaveMap::Request& req, mbot_msgs::SaveMap::Response& res);
+  bool onReset(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
+  bool onGlobal(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
+  void onReconfigure(SlamConfig& config, uint32_t level);
+  void processPending();
+  void onOutcome(const ScanOutcome& outcome);
+  void publishTransform(const ros::Time& stamp);
+  void publishMap(bool force);
+
+  SlamNodeOptions options_;
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  SlamPipeline pipeline_;
+  ros::Publisher map_pub_, pose_pub_, particles_pub_, path_pub_;
+  ros::Subscriber scan_sub_, initial_pose_sub_;
+  ros::ServiceServer save_srv_, reset_srv_, global_srv_;
+  std::unique_ptr<dynamic_reconfigure::Server<SlamConfig>> reconfigure_;
+  ros::Timer timer_;
+  nav_msgs::Path trajectory_;
+  ros::Time last_stamp_;
+  bool have_transform_ = false;
+  double last_scan_stamp_ = 0.0;
+  uint64_t published_map_version_ = 0;
+  ros::WallTime last_map_publish_;
+};
+
+}  // namespace mbot_slam

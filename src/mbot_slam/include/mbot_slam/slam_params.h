@@ -1,0 +1,120 @@
+// The mbot_slam parameters: one table shared by the node (ROS parameters, checked at start-up),
+// the offline runner (a YAML file plus --set key=value, no roscore) and dynamic_reconfigure
+// (the live subset, cfg/Slam.cfg uses the same names). Keys are flat because
+// dynamic_reconfigure's are. Defaults and documentation: mbot_bringup/config/mbot_slam.yaml.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "mbot_core/slam/scan_preparation.h"
+#include "mbot_core/slam/slam_system.h"
+
+namespace mbot_slam {
+
+struct SlamNodeOptions {
+  SlamNodeOptions() {
+    slam.grid.origin_x_m = -grid_width_m / 2;
+    slam.grid.origin_y_m = -grid_height_m / 2;
+  }
+  std::string mode = "slam";               // slam | localization | mapping
+  std::string sensor_model = "simplified";  // simplified | gaussian
+  std::string map_file;                     // localization: map_server YAML
+  std::string map_frame = "map";
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  int seed = 1;
+  bool publish_tf = true;
+  double map_publish_period_s = 1.0;   // /map at most this often (it is latched)
+  double transform_tolerance_s = 0.1;  // map -> odom is stamped this far ahead, as amcl does
+  double scan_wait_s = 0.5;            // a scan waits this long for odometry tf to cover it
+  double grid_width_m = 20.0;          // the map being built (slam, mapping), centred on origin
+  double grid_height_m = 20.0;
+  mbot::slam::SlamSystemOptions slam;
+  mbot::slam::ScanPreparationOptions scan;
+
+  // Converts the names (mode, sensor_model) and the grid size into `slam`; empty when valid,
+  // else a message naming the key.
+  std::string finalize();
+};
+
+// Kinds of values a key holds.
+enum class ParamKind { kReal, kInt, kBool, kText };
+
+// Visits every parameter: v(key, pointer, lo, hi, live). `live` keys may change while running
+// (dynamic_reconfigure). Pointers are into *o.
+template <typename Visitor>
+void visitParams(SlamNodeOptions* o, Visitor& v) {
+  mbot::slam::SlamSystemOptions& s = o->slam;
+  mbot::slam::ActionModelOptions& a = s.filter.action;
+  // Start-up only.
+  v.text("mode", &o->mode, false);
+  v.text("map_file", &o->map_file, false);
+  v.text("map_frame", &o->map_frame, false);
+  v.text("odom_frame", &o->odom_frame, false);
+  v.text("base_frame", &o->base_frame, false);
+  v.integer("seed", &o->seed, 0, 2147483647, false);
+  v.flag("publish_tf", &o->publish_tf, false);
+  v.real("map_publish_period_s", &o->map_publish_period_s, 0.0, 3600.0, false);
+  v.real("transform_tolerance_s", &o->transform_tolerance_s, 0.0, 10.0, false);
+  v.real("scan_wait_s", &o->scan_wait_s, 0.0, 10.0, false);
+  v.real("grid_width_m", &o->grid_width_m, 0.5, 2000.0, false);
+  v.real("grid_height_m", &o->grid_height_m, 0.5, 2000.0, false);
+  v.real("grid_resolution_m", &s.grid.resolution_m, 0.005, 1.0, false);
+  v.real("grid_origin_x_m", &s.grid.origin_x_m, -1e5, 1e5, false);
+  v.real("grid_origin_y_m", &s.grid.origin_y_m, -1e5, 1e5, false);
+  v.real("min_log_odds", &s.grid.min_log_odds, -1000.0, 0.0, false);
+  v.real("max_log_odds", &s.grid.max_log_odds, 0.0, 1000.0, false);
+  v.real("initial_x_m", &s.initial_pose.x, -1e5, 1e5, false);
+  v.real("initial_y_m", &s.initial_pose.y, -1e5, 1e5, false);
+  v.real("initial_yaw_rad", &s.initial_pose.theta, -10.0, 10.0, false);
+  v.real("max_range_m", &o->scan.max_range_m, 0.1, 100.0, false);
+  v.real("min_range_m", &o->scan.min_range_m, 0.0, 10.0, false);
+  v.flag("deskew", &o->scan.deskew, false);
+  // Live.
+  v.flag("global_localization", &s.global_localization, true);
+  v.real("initial_std_xy_m", &s.initial_std_xy_m, 0.0, 100.0, true);
+  v.real("initial_std_theta_rad", &s.initial_std_theta_rad, 0.0, 10.0, true);
+  v.integer("num_particles", &s.filter.num_particles, 1, 1000000, true);
+  v.real("k1", &a.k1, 0.0, 10.0, true);
+  v.real("k2", &a.k2, 0.0, 10.0, true);
+  v.real("min_dist_m", &a.min_dist_m, 0.0, 10.0, true);
+  v.real("min_theta_rad", &a.min_theta_rad, 0.0, 10.0, true);
+  v.real("min_std_xy_m", &a.min_std_xy_m, 0.0, 10.0, true);
+  v.real("min_std_theta_rad", &a.min_std_theta_rad, 0.0, 10.0, true);
+  v.real("resample_ess_ratio", &s.filter.resample_ess_ratio, 0.0, 1.0, true);
+  v.real("alpha_slow", &s.filter.alpha_slow, 0.0, 1.0, true);
+  v.real("alpha_fast", &s.filter.alpha_fast, 0.0, 1.0, true);
+  v.real("estimate_top_fraction", &s.filter.estimate_top_fraction, 0.0, 1.0, true);
+  v.text("sensor_model", &o->sensor_model, true);
+  v.real("zeta", &s.simplified.zeta, 0.0, 1.0, true);
+  v.real("temperature", &s.simplified.temperature, 0.001, 1e6, true);
+  v.real("sigma_hit_m", &s.gaussian.sigma_hit_m, 0.001, 10.0, true);
+  v.real("z_hit", &s.gaussian.z_hit, 0.0, 1.0, true);
+  v.real("z_rand", &s.gaussian.z_rand, 0.0, 1.0, true);
+  v.real("max_dist_m", &s.gaussian.max_dist_m, 0.01, 100.0, true);
+  v.real("laser_range_max_m", &s.gaussian.range_max_m, 0.1, 1000.0, true);
+  v.integer("ray_stride", &s.simplified.rays.ray_stride, 1, 1000, true);
+  v.integer("max_beams", &s.simplified.rays.max_beams, 0, 100000, true);
+  v.real("l_occ", &s.mapper.l_occ, 0.0, 1000.0, true);
+  v.real("l_free", &s.mapper.l_free, -1000.0, 0.0, true);
+  v.real("map_update_min_dist_m", &s.map_update_min_dist_m, 0.0, 100.0, true);
+  v.real("map_update_min_angle_rad", &s.map_update_min_angle_rad, 0.0, 10.0, true);
+}
+
+// Sets parameters from text values (a YAML file's scalars, --set key=value, or a
+// dynamic_reconfigure Config converted to text). Unknown keys, unparsable values and values
+// outside their range fail with a message naming the key; with live_only, start-up keys fail
+// too. Returns false with *error at the first problem (*o may then be partly updated).
+bool setParamsFromText(const std::map<std::string, std::string>& values, bool live_only,
+                       SlamNodeOptions* o, std::string* error);
+
+// Reads a flat YAML file of `key: value` lines (comments and blank lines allowed, no nesting)
+// into *values. False with *error naming the file and line on a syntax problem.
+bool readFlatYaml(const std::string& path, std::map<std::string, std::string>* values,
+                  std::string* error);
+
+// Every parameter as text (for the runner's metrics.json), in table order.
+std::map<std::string, std::string> paramsAsText(SlamNodeOptions o);
+
+}  // namespace mbot_slam

@@ -1,0 +1,328 @@
+// mbot_slam: the ROS node around SlamPipeline (see slam_node_main.cpp for the interface).
+#include "mbot_slam/slam_node.h"
+
+#include <cmath>
+
+#include <dynamic_reconfigure/Config.h>
+#include <geometry_msgs/PoseArray.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2/exceptions.h>
+
+#include "mbot_core/geometry/angles.h"
+#include "mbot_core/mapping/map_io.h"
+#include "mbot_ros_common/param_reader.h"
+
+namespace mbot_slam {
+namespace {
+
+using mbot::geometry::Pose2D;
+
+constexpr double kLogThrottleS = 5.0;
+constexpr size_t kMaxTrajectoryPoses = 20000;
+
+geometry_msgs::Quaternion yawQuaternion(double yaw) {
+  geometry_msgs::Quaternion q;
+  q.z = std::sin(yaw / 2.0);
+  q.w = std::cos(yaw / 2.0);
+  return q;
+}
+
+geometry_msgs::Pose toPoseMsg(const Pose2D& p) {
+  geometry_msgs::Pose m;
+  m.position.x = p.x;
+  m.position.y = p.y;
+  m.orientation = yawQuaternion(p.theta);
+  return m;
+}
+
+double yawOf(const geometry_msgs::Quaternion& q) {
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+
+// ROS parameters -> options through the shared table, with ParamReader's checks (types, ranges,
+// unknown keys).
+class RosParamVisitor {
+ public:
+  explicit RosParamVisitor(mbot_ros_common::ParamReader* p) : p_(p) {}
+  template <typename T>
+  void real(const std::string& key, T* value, double lo, double hi, bool) {
+    double v = *value;
+    p_->readInRange(key, &v, lo, hi);
+    *value = static_cast<T>(v);
+  }
+  void integer(const std::string& key, int* value, double lo, double hi, bool) {
+    p_->readInRange(key, value, lo, hi);
+  }
+  void flag(const std::string& key, bool* value, bool) { p_->read(key, value); }
+  void text(const std::string& key, std::string* value, bool) { p_->read(key, value); }
+
+ private:
+  mbot_ros_common::ParamReader* p_;
+};
+
+}  // namespace
+
+bool loadNodeOptions(const ros::NodeHandle& pnh, SlamNodeOptions* o, std::string* error) {
+  mbot_ros_common::ParamReader p(pnh);
+  RosParamVisitor visitor(&p);
+  visitParams(o, visitor);
+  if (!p.finish()) {
+    *error = p.error();
+    return false;
+  }
+  *error = o->finalize();
+  return error->empty();
+}
+
+SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const SlamNodeOptions& options)
+    : options_(options),
+      nh_(nh),
+      pnh_(pnh),
+      tf_buffer_(ros::Duration(30.0)),
+      tf_listener_(tf_buffer_),
+      pipeline_(options, &tf_buffer_) {}
+
+bool SlamNode::start(std::string* error) {
+  if (options_.slam.mode == mbot::slam::SlamMode::kLocalization) {
+    mbot::mapping::OccupancyMap map;
+    std::string why;
+    if (!mbot::mapping::loadMap(options_.map_file, &map, &why) ||
+        !pipeline_.slam().setKnownMap(map, &why)) {
+      *error = "map_file '" + options_.map_file + "': " + why;
+      return false;
+    }
+    ROS_INFO("mbot_slam: localization on %s (%d x %d cells at %.3f m)",
+             options_.map_file.c_str(), map.width, map.height, map.resolution_m);
+  }
+  map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+  pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("slam/pose", 10);
+  particles_pub_ = nh_.advertise<geometry_msgs::PoseArray>("slam/particles", 2);
+  path_pub_ = nh_.advertise<nav_msgs::Path>("slam/trajectory", 1, true);
+  scan_sub_ = nh_.subscribe("scan", 20, &SlamNode::onScan, this);
+  initial_pose_sub_ = nh_.subscribe("initialpose", 2, &SlamNode::onInitialPose, this);
+  save_srv_ = pnh_.advertiseService("save_map", &SlamNode::onSaveMap, this);
+  reset_srv_ = pnh_.advertiseService("reset", &SlamNode::onReset, this);
+  global_srv_ = pnh_.advertiseService("global_localization", &SlamNode::onGlobal, this);
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<SlamConfig>>(pnh_);
+  reconfigure_->setCallback(
+      [this](SlamConfig& config, uint32_t level) { onReconfigure(config, level); });
+  timer_ = nh_.createTimer(ros::Duration(0.02), &SlamNode::onTimer, this);
+  publishMap(true);
+  ROS_INFO("mbot_slam: mode %s, sensor model %s, %d particles, frames %s -> %s -> %s",
+           options_.mode.c_str(), options_.sensor_model.c_str(),
+           options_.slam.filter.num_particles, options_.map_frame.c_str(),
+           options_.odom_frame.c_str(), options_.base_frame.c_str());
+  return true;
+}
+
+void SlamNode::onScan(const sensor_msgs::LaserScan::ConstPtr& scan) {
+  if (last_scan_stamp_ > 0.0 && scan->header.stamp.toSec() + 1.0 < last_scan_stamp_) {
+    // Time went backwards by more than a second: a bag loop or a restarted simulator.
+    ROS_WARN("mbot_slam: time went back from %.3f to %.3f s: clearing tf and restarting",
+             last_scan_stamp_, scan->header.stamp.toSec());
+    tf_buffer_.clear();
+    pipeline_.slam().reset();
+    trajectory_.poses.clear();
+  }
+  last_scan_stamp_ = scan->header.stamp.toSec();
+  pipeline_.addScan(*scan);
+  processPending();
+}
+
+void SlamNode::onTimer(const ros::TimerEvent&) {
+  processPending();
+  publishTransform(ros::Time::now());
+  publishMap(false);
+}
+
+void SlamNode::processPending() {
+  pipeline_.process(ros::Time::now().toSec(), false,
+                    [this](const ScanOutcome& o) { onOutcome(o); });
+}
+
+void SlamNode::onOutcome(const ScanOutcome& o) {
+  if (!o.processed) {
+    ROS_WARN_THROTTLE(kLogThrottleS, "mbot_slam: scan at %.3f s (frame '%s') skipped: %s",
+                      o.stamp_s, o.frame_id.c_str(), o.dropped_reason.c_str());
+    return;
+  }
+  if (o.preparation.deskew == mbot::slam::DeskewStatus::kOutsideHistory) {
+    ROS_WARN_THROTTLE(kLogThrottleS,
+                      "mbot_slam: odometry does not cover a whole sweep: scan used without "
+                      "de-skew");
+  }
+  ros::Time stamp;
+  stamp.fromSec(o.stamp_s);
+  last_stamp_ = stamp;
+  have_transform_ = true;
+  publishTransform(stamp);
+
+  const Pose2D pose = o.update.pose;
+  geometry_msgs::PoseWithCovarianceStamped pose_msg;
+  pose_msg.header.stamp = stamp;
+  pose_msg.header.frame_id = options_.map_frame;
+  pose_msg.pose.pose = toPoseMsg(pose);
+  // Covariance of the particle cloud (x, y, yaw; weighted).
+  const mbot::slam::ParticleVector& particles = pipeline_.slam().particles();
+  double sw = 0.0, cxx = 0.0, cyy = 0.0, cxy = 0.0, ctt = 0.0;
+  for (const auto& p : particles) {
+    const double w = p.weight;
+    const double dx = p.pose.x - pose.x, dy = p.pose.y - pose.y;
+    const double dt = mbot::geometry::wrapAngle(p.pose.theta - pose.theta);
+    sw += w;
+    cxx += w * dx * dx;
+    cyy += w * dy * dy;
+    cxy += w * dx * dy;
+    ctt += w * dt * dt;
+  }
+  if (sw > 0.0) {
+    pose_msg.pose.covariance[0] = cxx / sw;
+    pose_msg.pose.covariance[1] = pose_msg.pose.covariance[6] = cxy / sw;
+    pose_msg.pose.covariance[7] = cyy / sw;
+    pose_msg.pose.covariance[35] = ctt / sw;
+  }
+  pose_pub_.publish(pose_msg);
+
+  if (particles_pub_.getNumSubscribers() > 0) {
+    geometry_msgs::PoseArray cloud;
+    cloud.header = pose_msg.header;
+    cloud.poses.reserve(particles.size());
+    for (const auto& p : particles) cloud.poses.push_back(toPoseMsg(p.pose));
+    particles_pub_.publish(cloud);
+  }
+
+  geometry_msgs::PoseStamped step;
+  step.header = pose_msg.header;
+  step.pose = pose_msg.pose.pose;
+  trajectory_.header = pose_msg.header;
+  if (trajectory_.poses.size() >= kMaxTrajectoryPoses) {
+    trajectory_.poses.erase(trajectory_.poses.begin(),
+                            trajectory_.poses.begin() + kMaxTrajectoryPoses / 2);
+  }
+  trajectory_.poses.push_back(step);
+  if (path_pub_.getNumSubscribers() > 0) path_pub_.publish(trajectory_);
+}
+
+void SlamNode::publishTransform(const ros::Time& stamp) {
+  if (!options_.publish_tf || !have_transform_) return;
+  const Pose2D m = pipeline_.slam().mapToOdom();
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = std::max(stamp, last_stamp_) + ros::Duration(options_.transform_tolerance_s);
+  t.header.frame_id = options_.map_frame;
+  t.child_frame_id = options_.odom_frame;
+  t.transform.translation.x = m.x;
+  t.transform.translation.y = m.y;
+  t.transform.rotation = yawQuaternion(m.theta);
+  tf_broadcaster_.sendTransform(t);
+}
+
+void SlamNode::publishMap(bool force) {
+  const mbot::slam::SlamSystem& slam = pipeline_.slam();
+  if (!slam.hasMap() || slam.mapVersion() == published_map_version_) return;
+  const ros::WallTime now = ros::WallTime::now();
+  if (!force && (now - last_map_publish_).toSec() < options_.map_publish_period_s) return;
+  const mbot::mapping::OccupancyMap map = slam.map();
+  nav_msgs::OccupancyGrid msg;
+  msg.header.stamp = last_stamp_.isZero() ? ros::Time::now() : last_stamp_;
+  msg.header.frame_id = options_.map_frame;
+  msg.info.map_load_time = msg.header.stamp;
+  msg.info.resolution = static_cast<float>(map.resolution_m);
+  msg.info.width = static_cast<uint32_t>(map.width);
+  msg.info.height = static_cast<uint32_t>(map.height);
+  msg.info.origin.position.x = map.origin_x_m;
+  msg.info.origin.position.y = map.origin_y_m;
+  msg.info.origin.orientation = yawQuaternion(map.origin_yaw_rad);
+  msg.data = map.cells;
+  map_pub_.publish(msg);
+  published_map_version_ = slam.mapVersion();
+  last_map_publish_ = now;
+}
+
+void SlamNode::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
+  geometry_msgs::PoseStamped in, out;
+  in.header = msg->header;
+  in.pose = msg->pose.pose;
+  if (in.header.frame_id.empty()) in.header.frame_id = options_.map_frame;
+  try {
+    in.header.stamp = ros::Time(0);  // the latest transform: rviz stamps with its own clock
+    out = tf_buffer_.transform(in, options_.map_frame, ros::Duration(0.1));
+  } catch (const tf2::TransformException& e) {
+    ROS_WARN("mbot_slam: /initialpose in frame '%s' ignored: %s", msg->header.frame_id.c_str(),
+             e.what());
+    return;
+  }
+  const Pose2D pose{out.pose.position.x, out.pose.position.y, yawOf(out.pose.orientation)};
+  const auto& c = msg->pose.covariance;
+  const double std_xy = std::sqrt(std::max(0.0, 0.5 * (c[0] + c[7])));
+  const double std_theta = std::sqrt(std::max(0.0, c[35]));
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta) ||
+      !std::isfinite(std_xy) || !std::isfinite(std_theta)) {
+    ROS_WARN("mbot_slam: /initialpose with non-finite values ignored");
+    return;
+  }
+  pipeline_.slam().setPose(pose, std_xy, std_theta);
+  ROS_INFO("mbot_slam: initial pose x %.3f y %.3f yaw %.3f (std %.3f m, %.3f rad)", pose.x,
+           pose.y, pose.theta, std_xy, std_theta);
+}
+
+bool SlamNode::onSaveMap(mbot_msgs::SaveMap::Request& req, mbot_msgs::SaveMap::Response& res) {
+  const std::string path = req.path.empty() ? "mbot_map.yaml" : req.path;
+  std::string error;
+  if (!pipeline_.slam().hasMap()) {
+    res.success = false;
+    res.message = "no map yet";
+  } else if (!mbot::mapping::saveMap(path, pipeline_.slam().map(), &error)) {
+    res.success = false;
+    res.message = error;
+  } else {
+    res.success = true;
+    res.message = "saved " + path;
+  }
+  ROS_INFO("mbot_slam: save_map: %s", res.message.c_str());
+  return true;
+}
+
+bool SlamNode::onReset(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+  pipeline_.slam().reset();
+  trajectory_.poses.clear();
+  ROS_INFO("mbot_slam: reset");
+  publishMap(true);
+  return true;
+}
+
+bool SlamNode::onGlobal(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+  const bool ok = pipeline_.slam().initializeGlobal();
+  ROS_INFO("mbot_slam: global localization %s", ok ? "started" : "impossible (no map)");
+  return true;
+}
+
+void SlamNode::onReconfigure(SlamConfig& config, uint32_t) {
+  dynamic_reconfigure::Config msg;
+  config.__toMessage__(msg);
+  std::map<std::string, std::string> values;
+  for (const auto& p : msg.doubles) {
+    std::ostringstream s;
+    s.precision(12);
+    s << p.value;
+    values[p.name] = s.str();
+  }
+  for (const auto& p : msg.ints) values[p.name] = std::to_string(p.value);
+  for (const auto& p : msg.bools) values[p.name] = p.value ? "true" : "false";
+  for (const auto& p : msg.strs) values[p.name] = p.value;
+  SlamNodeOptions next = options_;
+  std::string error;
+  if (!setParamsFromText(values, true, &next, &error) || !(error = next.finalize()).empty() ||
+      !pipeline_.setTunableOptions(next, &error)) {
+    ROS_ERROR("mbot_slam: reconfigure refused, parameters unchanged: %s", error.c_str());
+    return;
+  }
+  options_ = next;
+  ROS_INFO_THROTTLE(1.0, "mbot_slam: reconfigured (%s, %d particles, k1 %.4g, k2 %.4g)",
+                    options_.sensor_model.c_str(), options_.slam.filter.num_particles,
+                    options_.slam.filter.action.k1, options_.slam.filter.action.k2);
+}
+
+}  // namespace mbot_slam

@@ -1,0 +1,442 @@
+// slam_offline: runs the mbot_slam pipeline over rosbags as fast as the CPU allows (no roscore).
+//
+//   slam_offline BAG [BAG...] --out DIR [--config YAML] [--set key=value]... [--mode M]
+//                [--map-file YAML] [--scan-topic T] [--ground-truth-topic T] [--no-anchor]
+//                [--quiet]
+//
+// Reads /tf, /tf_static, the scan topic and the ground truth (nav_msgs/Odometry) in bag time
+// order with the rosbag C++ API, feeds the same SlamPipeline as the node, and writes into DIR:
+//   trajectory.tum   SLAM body pose per processed scan (TUM: t x y z qx qy qz qw)
+//   odometry.tum     odometry at the same times, placed by its first pose on the ground truth
+//                    (or on the SLAM start when there is none)
+//   ground_truth.tum ground truth interpolated at the same times (when the bag has it)
+//   map.yaml/.pgm    the final map (map_server format)
+//   metrics.json     errors against the ground truth, update times, real-time factor, params
+// With ground truth and no --no-anchor, the SLAM map frame is anchored at the ground truth's
+// first pose (initial_x_m / initial_y_m / initial_yaw_rad), so maps and poses compare with the
+// world directly. Exit status 0 on success, 1 on bad arguments or unreadable input, with the
+// reason on stderr.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nav_msgs/Odometry.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/LaserScan.h>
+#include <tf2/buffer_core.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include "mbot_core/geometry/angles.h"
+#include "mbot_core/geometry/pose2d.h"
+#include "mbot_core/mapping/map_io.h"
+#include "mbot_slam/slam_params.h"
+#include "mbot_slam/slam_pipeline.h"
+
+namespace {
+
+using mbot::geometry::Pose2D;
+
+struct Args {
+  std::vector<std::string> bags;
+  std::string out_dir;
+  std::string config;
+  std::map<std::string, std::string> sets;
+  std::string scan_topic = "/scan";
+  std::vector<std::string> truth_topics = {"/mbot_sim/ground_truth", "/ground_truth"};
+  bool anchor = true;
+  bool quiet = false;
+};
+
+const char* kUsage =
+    "usage: slam_offline BAG [BAG...] --out DIR [--config YAML] [--set key=value]...\n"
+    "                    [--mode slam|localization|mapping] [--map-file YAML]\n"
+    "                    [--scan-topic T] [--ground-truth-topic T] [--no-anchor] [--quiet]\n";
+
+bool parseArgs(int argc, char** argv, Args* a, std::string* error) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&](std::string* v) {
+      if (i + 1 >= argc) {
+        *error = arg + " needs a value";
+        return false;
+      }
+      *v = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (arg == "--out") {
+      if (!value(&a->out_dir)) return false;
+    } else if (arg == "--config") {
+      if (!value(&a->config)) return false;
+    } else if (arg == "--set") {
+      if (!value(&v)) return false;
+      const size_t eq = v.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        *error = "--set wants key=value, got '" + v + "'";
+        return false;
+      }
+      a->sets[v.substr(0, eq)] = v.substr(eq + 1);
+    } else if (arg == "--mode") {
+      if (!value(&v)) return false;
+      a->sets["mode"] = v;
+    } else if (arg == "--map-file") {
+      if (!value(&v)) return false;
+      a->sets["map_file"] = v;
+    } else if (arg == "--scan-topic") {
+      if (!value(&a->scan_topic)) return false;
+    } else if (arg == "--ground-truth-topic") {
+      if (!value(&v)) return false;
+      a->truth_topics = {v};
+    } else if (arg == "--no-anchor") {
+      a->anchor = false;
+    } else if (arg == "--quiet") {
+      a->quiet = true;
+    } else if (arg == "-h" || arg == "--help") {
+      *error = "";
+      return false;
+    } else if (!arg.empty() && arg[0] == '-') {
+      *error = "unknown option " + arg;
+      return false;
+    } else {
+      a->bags.push_back(arg);
+    }
+  }
+  if (a->bags.empty()) *error = "no bag given";
+  if (a->out_dir.empty()) *error = "--out DIR is required";
+  return error->empty();
+}
+
+double yawOf(const geometry_msgs::Quaternion& q) {
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+
+// Ground-truth samples, interpolated like the odometry history.
+class Track {
+ public:
+  void add(double t, const Pose2D& p) {
+    if (!t_.empty() && t <= t_.back()) return;
+    t_.push_back(t);
+    p_.push_back(p);
+  }
+  bool empty() const { return t_.empty(); }
+  bool at(double t, Pose2D* out) const {
+    if (t_.empty() || t < t_.front() || t > t_.back()) return false;
+    const size_t i = std::lower_bound(t_.begin(), t_.end(), t) - t_.begin();
+    if (t_[i] == t) {
+      *out = p_[i];
+      return true;
+    }
+    const double f = (t - t_[i - 1]) / (t_[i] - t_[i - 1]);
+    const Pose2D& a = p_[i - 1];
+    const Pose2D& b = p_[i];
+    *out = {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y),
+            mbot::geometry::wrapAngle(a.theta + f * mbot::geometry::wrapAngle(b.theta - a.theta))};
+    return true;
+  }
+  const Pose2D& front() const { return p_.front(); }
+
+ private:
+  std::vector<double> t_;
+  std::vector<Pose2D> p_;
+};
+
+void writeTum(std::ofstream& out, double t, const Pose2D& p) {
+  char line[160];
+  std::snprintf(line, sizeof(line), "%.6f %.6f %.6f 0 0 0 %.9f %.9f\n", t, p.x, p.y,
+                std::sin(p.theta / 2.0), std::cos(p.theta / 2.0));
+  out << line;
+}
+
+std::string jsonNumber(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+
+std::string jsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    out += c;
+  }
+  return out + "\"";
+}
+
+class Progress {
+ public:
+  explicit Progress(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}
+  void show(double fraction, int scans) {
+    if (!enabled_) return;
+    const int percent = static_cast<int>(fraction * 100.0);
+    if (percent == last_) return;
+    last_ = percent;
+    const int bar = percent / 4;
+    std::fprintf(stderr, "\r[%-25s] %3d%%  %d scans", std::string(bar, '#').c_str(), percent,
+                 scans);
+    std::fflush(stderr);
+  }
+  void done() {
+    if (enabled_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool enabled_;
+  int last_ = -1;
+};
+
+int run(const Args& args) {
+  // Parameters: defaults, then the YAML file, then --set.
+  std::map<std::string, std::string> values;
+  std::string error;
+  if (!args.config.empty() && !mbot_slam::readFlatYaml(args.config, &values, &error)) {
+    std::cerr << "slam_offline: " << error << "\n";
+    return 1;
+  }
+  for (const auto& kv : args.sets) values[kv.first] = kv.second;
+
+  // Open the bags; find the ground truth first, so the map frame can be anchored on it.
+  std::vector<std::unique_ptr<rosbag::Bag>> bags;
+  try {
+    for (const std::string& path : args.bags) {
+      bags.push_back(std::make_unique<rosbag::Bag>(path, rosbag::bagmode::Read));
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "slam_offline: cannot read bag: " << e.what() << "\n";
+    return 1;
+  }
+  std::vector<std::string> topics = {"/tf", "/tf_static", args.scan_topic};
+  for (const std::string& t : args.truth_topics) topics.push_back(t);
+  rosbag::View view;
+  for (const auto& bag : bags) view.addQuery(*bag, rosbag::TopicQuery(topics));
+  if (view.size() == 0) {
+    std::cerr << "slam_offline: the bags have none of the topics /tf, /tf_static, "
+              << args.scan_topic << "\n";
+    return 1;
+  }
+  Track truth;
+  rosbag::View truth_view;
+  for (const auto& bag : bags) truth_view.addQuery(*bag, rosbag::TopicQuery(args.truth_topics));
+  for (const rosbag::MessageInstance& m : truth_view) {
+    nav_msgs::Odometry::ConstPtr odom = m.instantiate<nav_msgs::Odometry>();
+    if (odom) {
+      const auto& p = odom->pose.pose;
+      truth.add(odom->header.stamp.toSec(), {p.position.x, p.position.y, yawOf(p.orientation)});
+    }
+  }
+  if (args.anchor && !truth.empty()) {
+    const Pose2D& g = truth.front();
+    for (const auto& kv : std::map<std::string, double>{
+             {"initial_x_m", g.x}, {"initial_y_m", g.y}, {"initial_yaw_rad", g.theta}}) {
+      values[kv.first] = jsonNumber(kv.second);
+    }
+  }
+
+  mbot_slam::SlamNodeOptions options;
+  if (!mbot_slam::setParamsFromText(values, false, &options, &error)) {
+    std::cerr << "slam_offline: " << error << "\n";
+    return 1;
+  }
+  error = options.finalize();
+  if (!error.empty()) {
+    std::cerr << "slam_offline: " << error << "\n";
+    return 1;
+  }
+
+  tf2::BufferCore tf(ros::Duration(30.0));
+  std::unique_ptr<mbot_slam::SlamPipeline> pipeline;
+  try {
+    pipeline = std::make_unique<mbot_slam::SlamPipeline>(options, &tf);
+  } catch (const std::exception& e) {
+    std::cerr << "slam_offline: " << e.what() << "\n";
+    return 1;
+  }
+  if (options.slam.mode == mbot::slam::SlamMode::kLocalization) {
+    mbot::mapping::OccupancyMap map;
+    if (!mbot::mapping::loadMap(options.map_file, &map, &error) ||
+        !pipeline->slam().setKnownMap(map, &error)) {
+      std::cerr << "slam_offline: map_file '" << options.map_file << "': " << error << "\n";
+      return 1;
+    }
+  }
+
+  const std::string dir = args.out_dir;
+  if (std::system(("mkdir -p '" + dir + "'").c_str()) != 0) {
+    std::cerr << "slam_offline: cannot create " << dir << "\n";
+    return 1;
+  }
+  std::ofstream traj(dir + "/trajectory.tum"), odom_out(dir + "/odometry.tum");
+  std::ofstream truth_out;
+  if (!truth.empty()) truth_out.open(dir + "/ground_truth.tum");
+  if (!traj || !odom_out) {
+    std::cerr << "slam_offline: cannot write into " << dir << "\n";
+    return 1;
+  }
+  for (std::ofstream* f : {&traj, &odom_out, &truth_out}) {
+    if (f->is_open()) *f << "# t x y z qx qy qz qw (map frame; slam_offline)\n";
+  }
+
+  const double bag_start = view.getBeginTime().toSec();
+  const double bag_end = view.getEndTime().toSec();
+  int scans = 0, dropped = 0, errors_n = 0;
+  double sq_sum = 0.0, max_err = 0.0, final_err = NAN, final_heading = NAN;
+  double update_sum = 0.0, update_max = 0.0;
+  std::vector<double> update_times;
+  bool have_odom_anchor = false;
+  Pose2D odom_anchor;  // world <- odom
+  std::map<std::string, int> drop_reasons;
+  Progress progress(!args.quiet);
+
+  auto on_outcome = [&](const mbot_slam::ScanOutcome& o) {
+    if (!o.processed) {
+      ++dropped;
+      ++drop_reasons[o.dropped_reason.substr(0, o.dropped_reason.find(" ("))];
+      return;
+    }
+    ++scans;
+    update_sum += o.update_wall_s;
+    update_max = std::max(update_max, o.update_wall_s);
+    update_times.push_back(o.update_wall_s);
+    const Pose2D& pose = o.update.pose;
+    writeTum(traj, o.stamp_s, pose);
+    Pose2D g;
+    const bool have_truth = !truth.empty() && truth.at(o.stamp_s, &g);
+    if (!have_odom_anchor) {
+      odom_anchor = mbot::geometry::compose(have_truth ? g : pose, mbot::geometry::inverse(o.odom));
+      have_odom_anchor = true;
+    }
+    writeTum(odom_out, o.stamp_s, mbot::geometry::compose(odom_anchor, o.odom));
+    if (have_truth) {
+      writeTum(truth_out, o.stamp_s, g);
+      const double err = std::hypot(pose.x - g.x, pose.y - g.y);
+      sq_sum += err * err;
+      ++errors_n;
+      max_err = std::max(max_err, err);
+      final_err = err;
+      final_heading = std::abs(mbot::geometry::wrapAngle(pose.theta - g.theta));
+    }
+  };
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::string authority = "bag";
+  for (const rosbag::MessageInstance& m : view) {
+    const std::string& topic = m.getTopic();
+    const double t = m.getTime().toSec();
+    if (topic == "/tf" || topic == "/tf_static") {
+      tf2_msgs::TFMessage::ConstPtr msg = m.instantiate<tf2_msgs::TFMessage>();
+      if (!msg) continue;
+      for (const geometry_msgs::TransformStamped& ts : msg->transforms) {
+        // A bag from a run that already had SLAM or a static map -> odom must not fight ours.
+        if (ts.child_frame_id == options.odom_frame) continue;
+        try {
+          tf.setTransform(ts, authority, topic == "/tf_static");
+        } catch (const std::exception&) {
+          // tf2 rejects NaN or malformed transforms; skip them.
+        }
+      }
+    } else if (topic == args.scan_topic) {
+      sensor_msgs::LaserScan::ConstPtr scan = m.instantiate<sensor_msgs::LaserScan>();
+      if (scan) pipeline->addScan(*scan);
+    } else {
+      continue;
+    }
+    pipeline->process(t, false, on_outcome);
+    progress.show(bag_end > bag_start ? (t - bag_start) / (bag_end - bag_start) : 1.0, scans);
+  }
+  pipeline->process(0.0, true, on_outcome);
+  progress.done();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  mbot::mapping::OccupancyMap map = pipeline->slam().map();
+  if (map.width > 0 && !mbot::mapping::saveMap(dir + "/map.yaml", map, &error)) {
+    std::cerr << "slam_offline: " << error << "\n";
+    return 1;
+  }
+
+  std::sort(update_times.begin(), update_times.end());
+  const double p95 = update_times.empty() ? NAN : update_times[update_times.size() * 95 / 100];
+  const double rmse = errors_n > 0 ? std::sqrt(sq_sum / errors_n) : NAN;
+  const double duration = bag_end - bag_start;
+  std::ofstream metrics(dir + "/metrics.json");
+  metrics << "{\n  \"bags\": [";
+  for (size_t i = 0; i < args.bags.size(); ++i) {
+    metrics << (i ? ", " : "") << jsonString(args.bags[i]);
+  }
+  metrics << "],\n"
+          << "  \"mode\": " << jsonString(options.mode) << ",\n"
+          << "  \"scans\": " << scans << ",\n"
+          << "  \"scans_dropped\": " << dropped << ",\n"
+          << "  \"ground_truth_samples\": " << errors_n << ",\n"
+          << "  \"rmse_m\": " << jsonNumber(rmse) << ",\n"
+          << "  \"max_error_m\": " << (errors_n ? jsonNumber(max_err) : "null") << ",\n"
+          << "  \"final_error_m\": " << jsonNumber(final_err) << ",\n"
+          << "  \"final_heading_error_rad\": " << jsonNumber(final_heading) << ",\n"
+          << "  \"bag_duration_s\": " << jsonNumber(duration) << ",\n"
+          << "  \"wall_time_s\": " << jsonNumber(wall_s) << ",\n"
+          << "  \"real_time_factor\": " << jsonNumber(wall_s > 0 ? duration / wall_s : NAN)
+          << ",\n"
+          << "  \"mean_update_ms\": " << jsonNumber(scans ? 1e3 * update_sum / scans : NAN)
+          << ",\n"
+          << "  \"p95_update_ms\": " << jsonNumber(1e3 * p95) << ",\n"
+          << "  \"max_update_ms\": " << jsonNumber(1e3 * update_max) << ",\n"
+          << "  \"particles\": " << options.slam.filter.num_particles << ",\n"
+          << "  \"params\": {";
+  bool first = true;
+  for (const auto& kv : mbot_slam::paramsAsText(options)) {
+    metrics << (first ? "\n" : ",\n") << "    " << jsonString(kv.first) << ": "
+            << jsonString(kv.second);
+    first = false;
+  }
+  metrics << "\n  }\n}\n";
+
+  if (!args.quiet) {
+    std::printf("slam_offline: %d scans (%d dropped) of %.1f s in %.2f s wall: %.1fx real time, "
+                "update mean %.3f ms, p95 %.3f ms\n",
+                scans, dropped, duration, wall_s, wall_s > 0 ? duration / wall_s : 0.0,
+                scans ? 1e3 * update_sum / scans : 0.0, 1e3 * p95);
+    for (const auto& kv : drop_reasons) {
+      std::printf("slam_offline: dropped %d: %s\n", kv.second, kv.first.c_str());
+    }
+    if (errors_n > 0) {
+      std::printf("slam_offline: error vs ground truth: RMSE %.4f m, max %.4f m, final %.4f m, "
+                  "final heading %.4f rad\n",
+                  rmse, max_err, final_err, final_heading);
+    } else {
+      std::printf("slam_offline: no ground truth in the bag: no errors computed\n");
+    }
+    std::printf("slam_offline: wrote %s/{trajectory.tum,odometry.tum,map.yaml,metrics.json}\n",
+                dir.c_str());
+  }
+  if (scans == 0) {
+    std::cerr << "slam_offline: no scan could be processed\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  std::string error;
+  if (!parseArgs(argc, argv, &args, &error)) {
+    if (!error.empty()) std::cerr << "slam_offline: " << error << "\n";
+    std::cerr << kUsage;
+    return error.empty() ? 0 : 1;
+  }
+  return run(args);
+}
