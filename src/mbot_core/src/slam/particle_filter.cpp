@@ -41,6 +41,10 @@ std::string ParticleFilterOptions::validate(const std::string& prefix) const {
   if (alpha_slow > 0.0 && !(alpha_slow < alpha_fast)) {
     return prefix + "alpha_slow must be < alpha_fast (or 0 to disable random particles)";
   }
+  if (!(std::isfinite(max_random_fraction) && max_random_fraction >= 0.0 &&
+        max_random_fraction <= 1.0)) {
+    return prefix + "max_random_fraction must be in [0, 1]";
+  }
   if (!(std::isfinite(estimate_top_fraction) && estimate_top_fraction > 0.0 &&
         estimate_top_fraction <= 1.0)) {
     return prefix + "estimate_top_fraction must be in (0, 1]";
@@ -323,7 +327,7 @@ UpdateResult ParticleFilter::update(const geometry::Pose2D& odom, const LaserRay
   if (options_.resample_ess_ratio >= 1.0 || result.ess < options_.resample_ess_ratio * n) {
     double p_random = 0.0;
     if (options_.alpha_slow > 0.0 && w_slow_ > 0.0 && !free_cells_.empty()) {
-      p_random = std::max(0.0, 1.0 - w_fast_ / w_slow_);
+      p_random = std::clamp(1.0 - w_fast_ / w_slow_, 0.0, options_.max_random_fraction);
     }
     resample(p_random, &result);
   }

@@ -30,11 +30,15 @@ struct ActionModelOptions {
   // An increment is applied when |ds| >= min_dist_m or |dtheta| >= min_theta_rad (both >= 0).
   double min_dist_m = 0.00025;
   double min_theta_rad = 0.002;
-  // Noise floor added in quadrature to every applied increment (0 = the seed's model):
-  // translation std sqrt(k2 |ds| + min_std_xy_m^2), each rotation's std
-  // sqrt(k1 |rot| + min_std_theta_rad^2).
-  double min_std_xy_m = 0.0;
-  double min_std_theta_rad = 0.0;
+  // Noise floor added in quadrature to every applied increment: translation std
+  // sqrt(k2 |ds| + min_std_xy_m^2), each rotation's std sqrt(k1 |rot| + min_std_theta_rad^2).
+  // Not in the seed (0 reproduces it), on by default: the seed's model adds no heading and no
+  // lateral noise on a straight drive (alpha = dtheta = 0) and no position noise on a turn on
+  // the spot, so the cloud collapses onto a few particles it cannot move away from. In the
+  // tracking test (0.3 m / 0.3 rad initial error, 1000 particles, 20 seeds) 11/20 runs end
+  // within 5 cm with 0, 20/20 with 0.003.
+  double min_std_xy_m = 0.003;
+  double min_std_theta_rad = 0.003;
 
   // Empty when valid, else a message naming the first bad field (prefix + field name).
   std::string validate(const std::string& prefix = "") const;

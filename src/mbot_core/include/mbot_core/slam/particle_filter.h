@@ -17,8 +17,8 @@
 //     scale does not depend on the number of rays and never underflows;
 //  6. when ESS = 1 / sum(w_i^2) < resample_ess_ratio * N (always with the default 1), low-variance
 //     resampling; each slot is instead a random particle, uniform over the free cells with a
-//     uniform heading, with probability max(0, 1 - w_fast / w_slow) (only when a free-space map
-//     was given and alpha_slow > 0).
+//     uniform heading, with probability min(max_random_fraction, max(0, 1 - w_fast / w_slow))
+//     (only when a free-space map was given and alpha_slow > 0).
 #pragma once
 
 #include <cstdint>
@@ -46,6 +46,10 @@ struct ParticleFilterOptions {
   // particle injection (plain MCL).
   double alpha_slow = 0.001;
   double alpha_fast = 0.1;
+  // Upper bound on the injection probability max(0, 1 - w_fast / w_slow), in [0, 1]. Without
+  // it a kidnapped filter spirals: the random particles' own low likelihood keeps w_fast low,
+  // so almost every particle is replaced again and a found pose can never gather particles.
+  double max_random_fraction = 0.5;
   // The estimate uses the highest-weight ceil(estimate_top_fraction * N) particles (their
   // weights renormalized); 1 = all particles (default). Lower values follow the dominant mode
   // when the cloud is still multi-modal. In (0, 1].
