@@ -2,7 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>  // baseline on x86-64: no -march flag needed
+#endif
 
 namespace mbot::slam {
 namespace {
@@ -132,14 +137,46 @@ double LikelihoodField::logLikelihood(const PreparedScan& scan,
   const int stride = width_ + 2;
   const float umax = static_cast<float>(width_ + 1);
   const float vmax = static_cast<float>(height_ + 1);
-  auto term = [&](size_t i) {
-    const float u = std::min(std::max(px + c * ex[i] - s * ey[i], 0.0f), umax);
-    const float v = std::min(std::max(py + s * ex[i] + c * ey[i], 0.0f), vmax);
+  size_t i = 0;
+  double total = 0.0;
+#if defined(__SSE2__)
+  // Four rays at a time. The cell index is formed in float (row * stride + col), exact while
+  // the table has fewer than 2^24 cells (SSE2 has no 32-bit integer multiply); larger tables
+  // take the scalar loop.
+  if (table_.size() < (size_t{1} << 24)) {
+    const __m128 vpx = _mm_set1_ps(px), vpy = _mm_set1_ps(py);
+    const __m128 vc = _mm_set1_ps(c), vs = _mm_set1_ps(s);
+    const __m128 zero = _mm_setzero_ps();
+    const __m128 vumax = _mm_set1_ps(umax), vvmax = _mm_set1_ps(vmax);
+    const __m128 vstride = _mm_set1_ps(static_cast<float>(stride));
+    __m128 acc = _mm_setzero_ps();
+    alignas(16) int32_t idx[4];
+    for (; i + 4 <= n; i += 4) {
+      const __m128 x = _mm_loadu_ps(ex + i);
+      const __m128 y = _mm_loadu_ps(ey + i);
+      __m128 u = _mm_add_ps(vpx, _mm_sub_ps(_mm_mul_ps(vc, x), _mm_mul_ps(vs, y)));
+      __m128 v = _mm_add_ps(vpy, _mm_add_ps(_mm_mul_ps(vs, x), _mm_mul_ps(vc, y)));
+      u = _mm_min_ps(_mm_max_ps(u, zero), vumax);
+      v = _mm_min_ps(_mm_max_ps(v, zero), vvmax);
+      const __m128 fu = _mm_cvtepi32_ps(_mm_cvttps_epi32(u));  // floor: u, v >= 0
+      const __m128 fv = _mm_cvtepi32_ps(_mm_cvttps_epi32(v));
+      _mm_store_si128(reinterpret_cast<__m128i*>(idx),
+                      _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(fv, vstride), fu)));
+      acc =
+          _mm_add_ps(acc, _mm_setr_ps(table[idx[0]], table[idx[1]], table[idx[2]], table[idx[3]]));
+    }
+    alignas(16) float lanes[4];
+    _mm_store_ps(lanes, acc);
+    total = static_cast<double>(lanes[0]) + lanes[1] + lanes[2] + lanes[3];
+  }
+#endif
+  auto term = [&](size_t k) {
+    const float u = std::min(std::max(px + c * ex[k] - s * ey[k], 0.0f), umax);
+    const float v = std::min(std::max(py + s * ex[k] + c * ey[k], 0.0f), vmax);
     return table[static_cast<int>(v) * stride + static_cast<int>(u)];
   };
   // Four accumulators: float addition is not reassociated by the compiler.
   float a0 = 0.0f, a1 = 0.0f, a2 = 0.0f, a3 = 0.0f;
-  size_t i = 0;
   for (; i + 4 <= n; i += 4) {
     a0 += term(i);
     a1 += term(i + 1);
@@ -147,7 +184,7 @@ double LikelihoodField::logLikelihood(const PreparedScan& scan,
     a3 += term(i + 3);
   }
   for (; i < n; ++i) a0 += term(i);
-  return static_cast<double>(a0) + a1 + a2 + a3;
+  return total + a0 + a1 + a2 + a3;
 }
 
 void LikelihoodField::logLikelihoods(const PreparedScan& scan, const ParticleVector& particles,
