@@ -41,12 +41,13 @@ k1: 0.005
 k2: 0.001
 min_dist_m: 0.00025         # gates: particles move only past these increments
 min_theta_rad: 0.002
-min_std_xy_m: 0.0           # noise floors per update (0 = the seed's model)
-min_std_theta_rad: 0.0
+min_std_xy_m: 0.003         # noise floors per update (0 = the seed's model, whose cloud
+min_std_theta_rad: 0.003    #   collapses sideways on straight drives)
 # Particle filter.
 resample_ess_ratio: 1.0     # resample when ESS < ratio * N (1 = every update, as the seed)
 alpha_slow: 0.001           # augmented MCL (localization with a known map): random particles
 alpha_fast: 0.1             #   when the short-term likelihood drops below the long-term one
+max_random_fraction: 0.5    # at most this fraction of the particles is replaced per update
 estimate_top_fraction: 1.0  # pose from the best fraction of the particles
 # Sensor model: simplified (seed Algorithm 2, log odds) | gaussian (likelihood field).
 sensor_model: simplified
@@ -59,6 +60,7 @@ max_dist_m: 1.0
 laser_range_max_m: 12.0
 ray_stride: 1               # score every n-th hit ray
 max_beams: 0                # at most this many rays per scan (0 = all)
+interpolate: true           # bilinear between cell centres (false: the cell's value, as the seed)
 # Mapping (seed II-B-1): log odds added per ray.
 l_occ: 3.5
 l_free: -1.0

@@ -339,3 +339,50 @@ TEST(SensorModelLikelihood, NoMapOrNonFinitePoseIsOffMap) {
 
 }  // namespace
 }  // namespace mbot::slam
+
+namespace {
+
+// A 3 x 1 known map whose middle cell is occupied, scored with and without interpolation.
+TEST(SlamLikelihoodInterpolation, BilinearBetweenCellCentresAndCellValueWithout) {
+  mbot::mapping::OccupancyMap map;
+  map.width = 3;
+  map.height = 1;
+  map.resolution_m = 1.0;
+  map.cells = {0, 100, 0};
+  mbot::slam::SimplifiedLikelihoodFieldOptions o;
+  o.temperature = 1.0;
+  o.known_map_occupied_log_odds = 4.0;
+  mbot::slam::SimplifiedLikelihoodField nearest(o);
+  nearest.setMap(map);
+  o.rays.interpolate = true;
+  mbot::slam::SimplifiedLikelihoodField smooth(o);
+  smooth.setMap(map);
+
+  auto score = [](const mbot::slam::LikelihoodField& f, double x, double y) {
+    mbot::slam::PreparedScan scan;
+    for (int k = 0; k < 5; ++k) {  // five copies: the SIMD path (4) and the scalar tail (1)
+      scan.end_x.push_back(static_cast<float>(x));
+      scan.end_y.push_back(static_cast<float>(y));
+    }
+    return f.logLikelihood(scan, {0.0, 0.0, 0.0}) / 5.0;
+  };
+  // At the occupied cell's centre both give its value.
+  EXPECT_NEAR(score(nearest, 1.5, 0.5), 4.0, 1e-5);
+  EXPECT_NEAR(score(smooth, 1.5, 0.5), 4.0, 1e-5);
+  // A quarter cell left of the centre: nearest still 4, bilinear 3/4 of the way to the free
+  // neighbour's 0 -> 3.
+  EXPECT_NEAR(score(nearest, 1.25, 0.5), 4.0, 1e-5);
+  EXPECT_NEAR(score(smooth, 1.25, 0.5), 3.0, 1e-5);
+  // Just either side of the cell boundary at x = 1: nearest jumps 0 -> 4, bilinear is
+  // continuous (both 2).
+  EXPECT_NEAR(score(nearest, 0.999, 0.5), 0.0, 1e-5);
+  EXPECT_NEAR(score(nearest, 1.001, 0.5), 4.0, 1e-5);
+  EXPECT_NEAR(score(smooth, 0.999, 0.5), 2.0, 0.01);
+  EXPECT_NEAR(score(smooth, 1.001, 0.5), 2.0, 0.01);
+  // Vertically off the 1-row map by half a cell: blends with the off-map value (0 here).
+  EXPECT_NEAR(score(smooth, 1.5, 1.0), 2.0, 1e-5);
+  // Far off the map: the off-map value.
+  EXPECT_NEAR(score(smooth, 50.0, -30.0), 0.0, 1e-6);
+}
+
+}  // namespace

@@ -135,6 +135,7 @@ double LikelihoodField::logLikelihood(const PreparedScan& scan,
   const float* ey = scan.end_y.data();
   const float* table = table_.data();
   const int stride = width_ + 2;
+  if (rays_.interpolate) return interpolatedSum(ex, ey, n, px, py, c, s);
   const float umax = static_cast<float>(width_ + 1);
   const float vmax = static_cast<float>(height_ + 1);
   size_t i = 0;
@@ -185,6 +186,75 @@ double LikelihoodField::logLikelihood(const PreparedScan& scan,
   }
   for (; i < n; ++i) a0 += term(i);
   return total + a0 + a1 + a2 + a3;
+}
+
+// Bilinear interpolation between cell centres. Grid coordinates (u, v) include the border, so
+// cell k's centre is at k + 0.5; u - 0.5 is clamped to [0, width + 0.99] so the four cells read are
+// always inside the bordered table (points off the map blend into the off-map value).
+double LikelihoodField::interpolatedSum(const float* ex, const float* ey, size_t n, float px,
+                                        float py, float c, float s) const {
+  const float* table = table_.data();
+  const int stride = width_ + 2;
+  // The lower-left cell read is at most (width, height), so its +1 neighbours stay in the
+  // border; 0.99 keeps the floor below width + 1 in float for any map under ~16000 cells.
+  const float umax = static_cast<float>(width_) + 0.99f;
+  const float vmax = static_cast<float>(height_) + 0.99f;
+  const float half = 0.5f;
+  size_t i = 0;
+  double total = 0.0;
+#if defined(__SSE2__)
+  if (table_.size() < (size_t{1} << 24)) {
+    const __m128 vpx = _mm_set1_ps(px - half), vpy = _mm_set1_ps(py - half);
+    const __m128 vc = _mm_set1_ps(c), vs = _mm_set1_ps(s);
+    const __m128 zero = _mm_setzero_ps();
+    const __m128 vumax = _mm_set1_ps(umax), vvmax = _mm_set1_ps(vmax);
+    const __m128 vstride = _mm_set1_ps(static_cast<float>(stride));
+    __m128 acc = _mm_setzero_ps();
+    alignas(16) int32_t idx[4];
+    for (; i + 4 <= n; i += 4) {
+      const __m128 x = _mm_loadu_ps(ex + i);
+      const __m128 y = _mm_loadu_ps(ey + i);
+      __m128 u = _mm_add_ps(vpx, _mm_sub_ps(_mm_mul_ps(vc, x), _mm_mul_ps(vs, y)));
+      __m128 v = _mm_add_ps(vpy, _mm_add_ps(_mm_mul_ps(vs, x), _mm_mul_ps(vc, y)));
+      u = _mm_min_ps(_mm_max_ps(u, zero), vumax);
+      v = _mm_min_ps(_mm_max_ps(v, zero), vvmax);
+      const __m128 fu = _mm_cvtepi32_ps(_mm_cvttps_epi32(u));
+      const __m128 fv = _mm_cvtepi32_ps(_mm_cvttps_epi32(v));
+      const __m128 du = _mm_sub_ps(u, fu);
+      const __m128 dv = _mm_sub_ps(v, fv);
+      _mm_store_si128(reinterpret_cast<__m128i*>(idx),
+                      _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(fv, vstride), fu)));
+      const __m128 t00 =
+          _mm_setr_ps(table[idx[0]], table[idx[1]], table[idx[2]], table[idx[3]]);
+      const __m128 t10 = _mm_setr_ps(table[idx[0] + 1], table[idx[1] + 1], table[idx[2] + 1],
+                                     table[idx[3] + 1]);
+      const __m128 t01 = _mm_setr_ps(table[idx[0] + stride], table[idx[1] + stride],
+                                     table[idx[2] + stride], table[idx[3] + stride]);
+      const __m128 t11 =
+          _mm_setr_ps(table[idx[0] + stride + 1], table[idx[1] + stride + 1],
+                      table[idx[2] + stride + 1], table[idx[3] + stride + 1]);
+      const __m128 bottom = _mm_add_ps(t00, _mm_mul_ps(du, _mm_sub_ps(t10, t00)));
+      const __m128 top = _mm_add_ps(t01, _mm_mul_ps(du, _mm_sub_ps(t11, t01)));
+      acc = _mm_add_ps(acc, _mm_add_ps(bottom, _mm_mul_ps(dv, _mm_sub_ps(top, bottom))));
+    }
+    alignas(16) float lanes[4];
+    _mm_store_ps(lanes, acc);
+    total = static_cast<double>(lanes[0]) + lanes[1] + lanes[2] + lanes[3];
+  }
+#endif
+  for (; i < n; ++i) {
+    const float u = std::min(std::max(px - half + c * ex[i] - s * ey[i], 0.0f), umax);
+    const float v = std::min(std::max(py - half + s * ex[i] + c * ey[i], 0.0f), vmax);
+    const int iu = static_cast<int>(u);
+    const int iv = static_cast<int>(v);
+    const float du = u - iu;
+    const float dv = v - iv;
+    const float* t = table + iv * stride + iu;
+    const float bottom = t[0] + du * (t[1] - t[0]);
+    const float top = t[stride] + du * (t[stride + 1] - t[stride]);
+    total += bottom + dv * (top - bottom);
+  }
+  return total;
 }
 
 void LikelihoodField::logLikelihoods(const PreparedScan& scan, const ParticleVector& particles,

@@ -208,19 +208,8 @@ bool SlamSystem::setTunableOptions(const SlamSystemOptions& options, std::string
     if (error) *error = e;
     return false;
   }
-  const bool filter_changed =
-      next.filter.action.k1 != options_.filter.action.k1 ||
-      next.filter.action.k2 != options_.filter.action.k2 ||
-      next.filter.action.min_dist_m != options_.filter.action.min_dist_m ||
-      next.filter.action.min_theta_rad != options_.filter.action.min_theta_rad ||
-      next.filter.action.min_std_xy_m != options_.filter.action.min_std_xy_m ||
-      next.filter.action.min_std_theta_rad != options_.filter.action.min_std_theta_rad ||
-      next.filter.resample_ess_ratio != options_.filter.resample_ess_ratio ||
-      next.filter.alpha_slow != options_.filter.alpha_slow ||
-      next.filter.alpha_fast != options_.filter.alpha_fast ||
-      next.filter.estimate_top_fraction != options_.filter.estimate_top_fraction;
   options_ = next;
-  if (filter_changed) filter_->setOptions(options_.filter);
+  filter_->setOptions(options_.filter);  // keeps the particles and the odometry reference
   if (filter_->numParticles() != options_.filter.num_particles) {
     filter_->setNumParticles(options_.filter.num_particles);
   }

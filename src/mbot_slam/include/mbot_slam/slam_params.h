@@ -85,6 +85,7 @@ void visitParams(SlamNodeOptions* o, Visitor& v) {
   v.real("resample_ess_ratio", &s.filter.resample_ess_ratio, 0.0, 1.0, true);
   v.real("alpha_slow", &s.filter.alpha_slow, 0.0, 1.0, true);
   v.real("alpha_fast", &s.filter.alpha_fast, 0.0, 1.0, true);
+  v.real("max_random_fraction", &s.filter.max_random_fraction, 0.0, 1.0, true);
   v.real("estimate_top_fraction", &s.filter.estimate_top_fraction, 0.0, 1.0, true);
   v.text("sensor_model", &o->sensor_model, true);
   v.real("zeta", &s.simplified.zeta, 0.0, 1.0, true);
@@ -96,6 +97,7 @@ void visitParams(SlamNodeOptions* o, Visitor& v) {
   v.real("laser_range_max_m", &s.gaussian.range_max_m, 0.1, 1000.0, true);
   v.integer("ray_stride", &s.simplified.rays.ray_stride, 1, 1000, true);
   v.integer("max_beams", &s.simplified.rays.max_beams, 0, 100000, true);
+  v.flag("interpolate", &s.simplified.rays.interpolate, true);
   v.real("l_occ", &s.mapper.l_occ, 0.0, 1000.0, true);
   v.real("l_free", &s.mapper.l_free, -1000.0, 0.0, true);
   v.real("map_update_min_dist_m", &s.map_update_min_dist_m, 0.0, 100.0, true);

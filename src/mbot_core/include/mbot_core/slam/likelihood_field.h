@@ -21,6 +21,11 @@ struct RaySelectionOptions {
   int ray_stride = 1;  // use every ray_stride-th hit ray (>= 1), counted over hit rays only
   // After the stride, at most this many rays, evenly spaced over those left; 0 = no limit.
   int max_beams = 0;
+  // false: an end point scores its cell's value (the seed's Algorithm 2). true: bilinear
+  // interpolation between the four nearest cell centres, so the likelihood is continuous in
+  // the pose; without it a wall face lying on a cell boundary leaves the pose free to wander
+  // up to half a cell (about 4 times the cost per ray).
+  bool interpolate = false;
 
   std::string validate(const std::string& prefix = "") const;
 };
@@ -77,6 +82,10 @@ class LikelihoodField {
     return table_[(static_cast<size_t>(row) + 1) * (width_ + 2) + col + 1];
   }
   void setRayOptions(const RaySelectionOptions& rays) { rays_ = rays; }
+
+ private:
+  double interpolatedSum(const float* ex, const float* ey, size_t n, float px, float py, float c,
+                         float s) const;
 
  private:
   int width_ = 0;

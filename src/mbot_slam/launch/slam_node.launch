@@ -1,0 +1,23 @@
+<launch>
+  <!-- The mbot_slam node alone, with mbot_bringup's config (included by slam.launch,
+       slam_bag.launch and robot use). -->
+  <arg name="mode" default="slam" doc="slam | localization | mapping"/>
+  <arg name="map_file" default="" doc="localization: a map_server YAML"/>
+  <arg name="x" default="0.0" doc="start pose in the map frame (m)"/>
+  <arg name="y" default="0.0"/>
+  <arg name="yaw" default="0.0"/>
+  <arg name="config" default="$(find mbot_bringup)/config/mbot_slam.yaml"/>
+  <arg name="initial_std_xy_m" default="0.0" doc="first particle cloud's spread (m)"/>
+  <arg name="initial_std_theta_rad" default="0.0"/>
+
+  <node pkg="mbot_slam" type="mbot_slam" name="mbot_slam" output="screen">
+    <rosparam command="load" file="$(arg config)"/>
+    <param name="mode" value="$(arg mode)"/>
+    <param name="map_file" value="$(arg map_file)"/>
+    <param name="initial_x_m" value="$(arg x)"/>
+    <param name="initial_y_m" value="$(arg y)"/>
+    <param name="initial_yaw_rad" value="$(arg yaw)"/>
+    <param name="initial_std_xy_m" value="$(arg initial_std_xy_m)"/>
+    <param name="initial_std_theta_rad" value="$(arg initial_std_theta_rad)"/>
+  </node>
+</launch>
