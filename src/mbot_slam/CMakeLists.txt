@@ -29,7 +29,7 @@ add_dependencies(mbot_slam ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 catkin_install_python(PROGRAMS scripts/waypoint_drive.py scripts/record_bags.py
                       scripts/carmen_to_bag.py scripts/eval_slam.py scripts/sweep_slam.py
-                      scripts/slam_tum.py
+                      scripts/slam_tum.py scripts/map_agreement.py
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
@@ -38,6 +38,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/carmen_to_bag.test)
   add_rostest(test/eval_slam.test)
   add_rostest(test/sweep_slam.test)
+  # slam_offline on bags/: maze SLAM vs ground truth and world, localization, de-skew, bad input.
+  add_rostest(test/slam_offline.test DEPENDENCIES slam_offline)
 endif()
 install(TARGETS mbot_slam slam_offline RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -211,6 +211,10 @@ void SlamNode::publishTransform(const ros::Time& stamp) {
   const Pose2D m = pipeline_.slam().mapToOdom();
   geometry_msgs::TransformStamped t;
   t.header.stamp = std::max(stamp, last_stamp_) + ros::Duration(options_.transform_tolerance_s);
+  // tf2 warns about (and drops) a second transform with the same stamp: on simulated time the
+  // timer can fire twice within one clock tick.
+  if (t.header.stamp <= last_sent_stamp_) return;
+  last_sent_stamp_ = t.header.stamp;
   t.header.frame_id = options_.map_frame;
   t.child_frame_id = options_.odom_frame;
   t.transform.translation.x = m.x;

@@ -58,6 +58,7 @@ class SlamNode {
   ros::Timer timer_;
   nav_msgs::Path trajectory_;
   ros::Time last_stamp_;
+  ros::Time last_sent_stamp_;
   bool have_transform_ = false;
   double last_scan_stamp_ = 0.0;
   uint64_t published_map_version_ = 0;
