@@ -40,6 +40,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sweep_slam.test)
   # slam_offline on bags/: maze SLAM vs ground truth and world, localization, de-skew, bad input.
   add_rostest(test/slam_offline.test DEPENDENCIES slam_offline)
+  # The node on the maze bag: topics, tf, tracking, reconfigure, services, /initialpose, bad
+  # parameters.
+  add_rostest(test/slam_node.test DEPENDENCIES mbot_slam)
 endif()
 install(TARGETS mbot_slam slam_offline RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
