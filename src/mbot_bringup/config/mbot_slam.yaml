@@ -48,6 +48,7 @@ resample_ess_ratio: 1.0     # resample when ESS < ratio * N (1 = every update, a
 alpha_slow: 0.001           # augmented MCL (localization with a known map): random particles
 alpha_fast: 0.1             #   when the short-term likelihood drops below the long-term one
 max_random_fraction: 0.5    # at most this fraction of the particles is replaced per update
+injection_candidates: 20    # each injected particle: the best of this many random poses for the scan
 estimate_top_fraction: 1.0  # pose from the best fraction of the particles
 # Sensor model: simplified (seed Algorithm 2, log odds) | gaussian (likelihood field).
 sensor_model: simplified

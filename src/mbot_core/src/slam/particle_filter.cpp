@@ -45,6 +45,9 @@ std::string ParticleFilterOptions::validate(const std::string& prefix) const {
         max_random_fraction <= 1.0)) {
     return prefix + "max_random_fraction must be in [0, 1]";
   }
+  if (injection_candidates < 1 || injection_candidates > 100000) {
+    return prefix + "injection_candidates must be in [1, 100000]";
+  }
   if (!(std::isfinite(estimate_top_fraction) && estimate_top_fraction > 0.0 &&
         estimate_top_fraction <= 1.0)) {
     return prefix + "estimate_top_fraction must be in (0, 1]";
@@ -229,7 +232,8 @@ void ParticleFilter::computeEstimate() {
   estimate_ = {x, y, std::atan2(s, c)};
 }
 
-void ParticleFilter::resample(double random_probability, UpdateResult* result) {
+void ParticleFilter::resample(double random_probability, const LikelihoodField& model,
+                              UpdateResult* result) {
   const size_t n = particles_.size();
   weights_.resize(n);
   for (size_t i = 0; i < n; ++i) weights_[i] = particles_[i].weight;
@@ -239,7 +243,22 @@ void ParticleFilter::resample(double random_probability, UpdateResult* result) {
   int random = 0;
   for (size_t m = 0; m < n; ++m) {
     if (random_probability > 0.0 && sim::uniform01(rng_) < random_probability) {
-      scratch_particles_[m].pose = randomFreePose();
+      // Sensor-based injection: the best of injection_candidates uniform free poses for the
+      // current scan (1 = Thrun's uniform injection). A kidnapped robot's new pose is a speck
+      // in (x, y, theta); scoring candidates finds it in a few updates instead of hundreds.
+      geometry::Pose2D best = randomFreePose();
+      if (options_.injection_candidates > 1 && !scan_.empty() && model.hasMap()) {
+        double best_ll = model.logLikelihood(scan_, best);
+        for (int k = 1; k < options_.injection_candidates; ++k) {
+          const geometry::Pose2D candidate = randomFreePose();
+          const double ll = model.logLikelihood(scan_, candidate);
+          if (ll > best_ll) {
+            best_ll = ll;
+            best = candidate;
+          }
+        }
+      }
+      scratch_particles_[m].pose = best;
       ++random;
     } else {
       scratch_particles_[m].pose = particles_[indices_[m]].pose;
@@ -329,7 +348,7 @@ UpdateResult ParticleFilter::update(const geometry::Pose2D& odom, const LaserRay
     if (options_.alpha_slow > 0.0 && w_slow_ > 0.0 && !free_cells_.empty()) {
       p_random = std::clamp(1.0 - w_fast_ / w_slow_, 0.0, options_.max_random_fraction);
     }
-    resample(p_random, &result);
+    resample(p_random, model, &result);
   }
   last_update_ = result;
   return result;

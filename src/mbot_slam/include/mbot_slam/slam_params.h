@@ -86,6 +86,7 @@ void visitParams(SlamNodeOptions* o, Visitor& v) {
   v.real("alpha_slow", &s.filter.alpha_slow, 0.0, 1.0, true);
   v.real("alpha_fast", &s.filter.alpha_fast, 0.0, 1.0, true);
   v.real("max_random_fraction", &s.filter.max_random_fraction, 0.0, 1.0, true);
+  v.integer("injection_candidates", &s.filter.injection_candidates, 1, 100000, true);
   v.real("estimate_top_fraction", &s.filter.estimate_top_fraction, 0.0, 1.0, true);
   v.text("sensor_model", &o->sensor_model, true);
   v.real("zeta", &s.simplified.zeta, 0.0, 1.0, true);

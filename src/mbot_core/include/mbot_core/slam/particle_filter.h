@@ -16,9 +16,10 @@
 //     likelihood exp(log p(z | x_i, m) / rays_used) of each particle (prior-weighted), so its
 //     scale does not depend on the number of rays and never underflows;
 //  6. when ESS = 1 / sum(w_i^2) < resample_ess_ratio * N (always with the default 1), low-variance
-//     resampling; each slot is instead a random particle, uniform over the free cells with a
-//     uniform heading, with probability min(max_random_fraction, max(0, 1 - w_fast / w_slow))
-//     (only when a free-space map was given and alpha_slow > 0).
+//     resampling; each slot is instead a random particle with probability
+//     min(max_random_fraction, max(0, 1 - w_fast / w_slow)) (only when a free-space map was
+//     given and alpha_slow > 0): the most likely, under the current scan, of
+//     injection_candidates poses drawn uniformly over the free cells with uniform headings.
 #pragma once
 
 #include <cstdint>
@@ -50,6 +51,10 @@ struct ParticleFilterOptions {
   // it a kidnapped filter spirals: the random particles' own low likelihood keeps w_fast low,
   // so almost every particle is replaced again and a found pose can never gather particles.
   double max_random_fraction = 0.5;
+  // Each injected particle is the most likely of this many uniform free-space poses under the
+  // current scan (sensor-based resetting, as in Mixture MCL); 1 = plain uniform injection
+  // (Thrun Table 8.3). In [1, 100000].
+  int injection_candidates = 20;
   // The estimate uses the highest-weight ceil(estimate_top_fraction * N) particles (their
   // weights renormalized); 1 = all particles (default). Lower values follow the dominant mode
   // when the cloud is still multi-modal. In (0, 1].
@@ -133,7 +138,7 @@ class ParticleFilter {
   geometry::Pose2D randomFreePose();
   void computeEstimate();
   void normalizeOrReset();
-  void resample(double random_probability, UpdateResult* result);
+  void resample(double random_probability, const LikelihoodField& model, UpdateResult* result);
   void onInitialized();
 
   ParticleFilterOptions options_;
