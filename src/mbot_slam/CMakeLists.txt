@@ -43,6 +43,8 @@ if(CATKIN_ENABLE_TESTING)
   # The node on the maze bag: topics, tf, tracking, reconfigure, services, /initialpose, bad
   # parameters.
   add_rostest(test/slam_node.test DEPENDENCIES mbot_slam)
+  # A real log: Freiburg 079 with noisy odometry (skipped without ../shared/datasets).
+  add_rostest(test/freiburg.test DEPENDENCIES slam_offline)
 endif()
 install(TARGETS mbot_slam slam_offline RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -25,7 +25,10 @@ DEBIAN_ROS=(catkin ros-core-dev ros-robot-dev python3-rospy python3-rostest libr
             libdiagnostic-msgs-dev libstd-srvs-dev python3-std-srvs python3-std-msgs
             python3-geometry-msgs python3-sensor-msgs python3-nav-msgs python3-diagnostic-msgs
             python3-rosgraph-msgs python3-tf2-ros tf2-tools liburdf-dev ros-robot-state-publisher
-            rviz python3-numpy)
+            rviz python3-numpy
+            librosbag-dev python3-rosbag libtf2-msgs-dev libtf2-geometry-msgs-dev python3-tf2-msgs
+            libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
+            python3-matplotlib)
 
 missing() {
   local out=()
