@@ -3,6 +3,7 @@
 // table rebuild (setMap) on 200 x 200 and 400 x 400 grids.
 //
 //   mcl_bench --benchmark_filter=Update   (or no filter for everything)
+#include <algorithm>
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -84,9 +85,20 @@ struct Scene {
   slam::LaserRays scan = scanAt(world, pose);
   slam::GaussianLikelihoodField gaussian{slam::GaussianLikelihoodFieldOptions{}};
   slam::SimplifiedLikelihoodField simplified{slam::SimplifiedLikelihoodFieldOptions{}};
+  // The same with bilinear interpolation (what mbot_slam's config uses).
+  slam::GaussianLikelihoodField gaussian_interp{interpolated(slam::GaussianLikelihoodFieldOptions{})};
+  slam::SimplifiedLikelihoodField simplified_interp{
+      interpolated(slam::SimplifiedLikelihoodFieldOptions{})};
   Scene() {
     gaussian.setMap(map);
     simplified.setMap(map);
+    gaussian_interp.setMap(map);
+    simplified_interp.setMap(map);
+  }
+  template <typename Options>
+  static Options interpolated(Options o) {
+    o.rays.interpolate = true;
+    return o;
   }
 };
 
@@ -95,9 +107,23 @@ const Scene& scene() {
   return s;
 }
 
+// 0 simplified, 1 gaussian, 2 simplified interpolated, 3 gaussian interpolated.
 const slam::LikelihoodField& model(const Scene& s, int which) {
-  if (which == 0) return s.simplified;
-  return s.gaussian;
+  switch (which) {
+    case 0:
+      return s.simplified;
+    case 1:
+      return s.gaussian;
+    case 2:
+      return s.simplified_interp;
+    default:
+      return s.gaussian_interp;
+  }
+}
+
+const char* modelName(int which) {
+  static const char* names[] = {"simplified", "gaussian", "simplified+interp", "gaussian+interp"};
+  return names[std::clamp(which, 0, 3)];
 }
 
 // Full update: odometry alternates 1 cm forward / back so every update passes the gates.
@@ -116,11 +142,11 @@ void BM_Update(benchmark::State& state) {
     const slam::UpdateResult r = pf.update({x, 0, 0}, s.scan, m);
     benchmark::DoNotOptimize(r);
   }
-  state.SetLabel(state.range(1) == 0 ? "simplified" : "gaussian");
+  state.SetLabel(modelName(static_cast<int>(state.range(1))));
   state.counters["rays"] = static_cast<double>(pf.lastUpdate().rays_used);
 }
 BENCHMARK(BM_Update)
-    ->ArgsProduct({{100, 300, 500, 1000, 5000, 10000}, {0, 1}})
+    ->ArgsProduct({{100, 300, 500, 1000, 5000, 10000}, {0, 1, 2, 3}})
     ->Unit(benchmark::kMillisecond);
 
 // The sensor model alone: scan log-likelihood of 1000 particles.
@@ -140,12 +166,12 @@ void BM_SensorOnly(benchmark::State& state) {
     m.logLikelihoods(scan, particles, &out);
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetLabel(state.range(0) == 0 ? "simplified" : "gaussian");
+  state.SetLabel(modelName(static_cast<int>(state.range(0))));
   state.counters["ns_per_ray"] = benchmark::Counter(
       static_cast<double>(scan.size() * particles.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_SensorOnly)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SensorOnly)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 
 // Table rebuild: the simplified model from a log-odds grid (what full SLAM does after every map
 // update), the Gaussian model from an occupancy map and from a log-odds grid (EDT included).
