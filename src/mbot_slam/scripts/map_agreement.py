@@ -10,7 +10,8 @@ Both are map_server maps. Only SLAM cells inside the world's bounds that the SLA
   - a free SLAM cell is right when no world wall cell centre lies within half a cell of its
     centre (it does not overlap a wall).
 Prints the agreement (right / judged), the fraction of the world's free area the SLAM map has
-seen as free (coverage), and the counts. Also a module: agreement(slam_yaml, world_yaml) -> dict.
+seen as free (coverage), the fraction of the world's wall faces with an occupied SLAM cell within
+1.5 cells (walls found), and the counts. Also a module: agreement(slam_yaml, world_yaml) -> dict.
 """
 import argparse
 import json
@@ -69,7 +70,21 @@ def agreement(slam_yaml, world_yaml):
     ok = (col >= 0) & (row >= 0) & (col < sv.shape[1]) & (row < sv.shape[0])
     seen = np.zeros(len(fc), dtype=bool)
     seen[ok] = sv[row[ok], col[ok]] == 0
+    # Walls found: world wall cells next to free space (the faces a lidar can see) with an
+    # occupied SLAM cell within 1.5 SLAM cells.
+    wall = wv == 100
+    free = wv == 0
+    face = wall & (np.roll(free, 1, 0) | np.roll(free, -1, 0) | np.roll(free, 1, 1) |
+                   np.roll(free, -1, 1))
+    faces = np.stack([wx[face], wy[face]], axis=1)
+    occ_cells = np.stack([sx[sv == 100], sy[sv == 100]], axis=1)
+    found = np.zeros(len(faces), dtype=bool)
+    if len(occ_cells):
+        for i in range(0, len(faces), 2048):
+            d = faces[i:i + 2048, None, :] - occ_cells[None, :, :]
+            found[i:i + 2048] = np.sqrt((d ** 2).sum(axis=2)).min(axis=1) <= 1.5 * res + 1e-9
     return {
+        'walls_found': float(found.mean()) if len(faces) else 0.0,
         'agreement': float((right_occ.sum() + right_free.sum()) / judged) if judged else 0.0,
         'occupied_right': float(right_occ.sum() / max(1, occupied.sum())),
         'free_right': float(right_free.sum() / max(1, (~occupied).sum())),
@@ -94,9 +109,9 @@ def main():
         print(json.dumps(result))
     else:
         print('map_agreement: %.1f %% of %d judged cells agree (occupied %.1f %%, free %.1f %%); '
-              'coverage of the world\'s free area %.1f %%' %
+              'coverage of the world\'s free area %.1f %%; wall faces found %.1f %%' %
               (100 * result['agreement'], result['judged_cells'], 100 * result['occupied_right'],
-               100 * result['free_right'], 100 * result['coverage']))
+               100 * result['free_right'], 100 * result['coverage'], 100 * result['walls_found']))
     return 0
 
 

@@ -73,10 +73,11 @@ class SlamOfflineTest(unittest.TestCase):
                                         os.path.join(WORLDS, 'maze.yaml'))
         odom = odometry_rmse(out)
         print('maze full SLAM: RMSE %.4f m, max %.4f m, final %.4f m (odometry RMSE %.4f m); '
-              'map agreement %.1f %% (occupied %.1f %%), coverage %.1f %%; %d scans, %.1fx real '
-              'time, update %.2f ms' % (m['rmse_m'], m['max_error_m'], m['final_error_m'], odom,
-                                        100 * agree['agreement'], 100 * agree['occupied_right'],
-                                        100 * agree['coverage'], m['scans'],
+              'map agreement %.1f %% (occupied %.1f %%), coverage %.1f %%, wall faces found %.1f %%; '
+              '%d scans, %.1fx real time, update %.2f ms'
+              % (m['rmse_m'], m['max_error_m'], m['final_error_m'], odom,
+                 100 * agree['agreement'], 100 * agree['occupied_right'],
+                 100 * agree['coverage'], 100 * agree['walls_found'], m['scans'],
                                         m['real_time_factor'], m['mean_update_ms']))
         self.assertGreater(m['scans'], 1200)
         self.assertEqual(m['scans_dropped'], 0)
@@ -86,6 +87,7 @@ class SlamOfflineTest(unittest.TestCase):
         self.assertGreaterEqual(agree['agreement'], 0.95)
         self.assertGreaterEqual(agree['occupied_right'], 0.9)
         self.assertGreaterEqual(agree['coverage'], 0.85)
+        self.assertGreaterEqual(agree['walls_found'], 0.9)
         for name in ('trajectory.tum', 'odometry.tum', 'ground_truth.tum', 'map.pgm'):
             self.assertTrue(os.path.getsize(os.path.join(out, name)) > 0, name)
 
