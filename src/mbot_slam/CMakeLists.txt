@@ -33,6 +33,11 @@ catkin_install_python(PROGRAMS scripts/waypoint_drive.py scripts/record_bags.py
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(mbot_slam_pipeline_test test/slam_pipeline_test.cpp)
+  target_link_libraries(mbot_slam_pipeline_test mbot_slam_pipeline gtest_main)
+  target_compile_options(mbot_slam_pipeline_test PRIVATE -Wall -Wextra -Werror)
+  target_compile_definitions(mbot_slam_pipeline_test PRIVATE
+    MBOT_SLAM_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/../mbot_bringup/config/mbot_slam.yaml")
   find_package(rostest REQUIRED)
   # The rosbag tools (no roscore needed).
   add_rostest(test/carmen_to_bag.test)

@@ -3,9 +3,9 @@
 // table rebuild (setMap) on 200 x 200 and 400 x 400 grids.
 //
 //   mcl_bench --benchmark_filter=Update   (or no filter for everything)
-#include <algorithm>
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -86,7 +86,8 @@ struct Scene {
   slam::GaussianLikelihoodField gaussian{slam::GaussianLikelihoodFieldOptions{}};
   slam::SimplifiedLikelihoodField simplified{slam::SimplifiedLikelihoodFieldOptions{}};
   // The same with bilinear interpolation (what mbot_slam's config uses).
-  slam::GaussianLikelihoodField gaussian_interp{interpolated(slam::GaussianLikelihoodFieldOptions{})};
+  slam::GaussianLikelihoodField gaussian_interp{
+      interpolated(slam::GaussianLikelihoodFieldOptions{})};
   slam::SimplifiedLikelihoodField simplified_interp{
       interpolated(slam::SimplifiedLikelihoodFieldOptions{})};
   Scene() {

@@ -1,8 +1,6 @@
 // mbot_slam: the ROS node around SlamPipeline (see slam_node_main.cpp for the interface).
 #include "mbot_slam/slam_node.h"
 
-#include <cmath>
-
 #include <dynamic_reconfigure/Config.h>
 #include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
@@ -10,6 +8,8 @@
 #include <nav_msgs/Path.h>
 #include <tf2/LinearMath/Quaternion.h>
 #include <tf2/exceptions.h>
+
+#include <cmath>
 
 #include "mbot_core/geometry/angles.h"
 #include "mbot_core/mapping/map_io.h"
@@ -94,8 +94,8 @@ bool SlamNode::start(std::string* error) {
       *error = "map_file '" + options_.map_file + "': " + why;
       return false;
     }
-    ROS_INFO("mbot_slam: localization on %s (%d x %d cells at %.3f m)",
-             options_.map_file.c_str(), map.width, map.height, map.resolution_m);
+    ROS_INFO("mbot_slam: localization on %s (%d x %d cells at %.3f m)", options_.map_file.c_str(),
+             map.width, map.height, map.resolution_m);
   }
   map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("slam/pose", 10);
@@ -112,9 +112,8 @@ bool SlamNode::start(std::string* error) {
   timer_ = nh_.createTimer(ros::Duration(0.02), &SlamNode::onTimer, this);
   publishMap(true);
   ROS_INFO("mbot_slam: mode %s, sensor model %s, %d particles, frames %s -> %s -> %s",
-           options_.mode.c_str(), options_.sensor_model.c_str(),
-           options_.slam.filter.num_particles, options_.map_frame.c_str(),
-           options_.odom_frame.c_str(), options_.base_frame.c_str());
+           options_.mode.c_str(), options_.sensor_model.c_str(), options_.slam.filter.num_particles,
+           options_.map_frame.c_str(), options_.odom_frame.c_str(), options_.base_frame.c_str());
   return true;
 }
 
@@ -268,8 +267,8 @@ void SlamNode::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::Con
     return;
   }
   pipeline_.slam().setPose(pose, std_xy, std_theta);
-  ROS_INFO("mbot_slam: initial pose x %.3f y %.3f yaw %.3f (std %.3f m, %.3f rad)", pose.x,
-           pose.y, pose.theta, std_xy, std_theta);
+  ROS_INFO("mbot_slam: initial pose x %.3f y %.3f yaw %.3f (std %.3f m, %.3f rad)", pose.x, pose.y,
+           pose.theta, std_xy, std_theta);
 }
 
 bool SlamNode::onSaveMap(mbot_msgs::SaveMap::Request& req, mbot_msgs::SaveMap::Response& res) {

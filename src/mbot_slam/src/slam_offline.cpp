@@ -16,6 +16,12 @@
 // first pose (initial_x_m / initial_y_m / initial_yaw_rad), so maps and poses compare with the
 // world directly. Exit status 0 on success, 1 on bad arguments or unreadable input, with the
 // reason on stderr.
+#include <nav_msgs/Odometry.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/LaserScan.h>
+#include <tf2/buffer_core.h>
+#include <tf2_msgs/TFMessage.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -29,13 +35,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nav_msgs/Odometry.h>
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
-#include <sensor_msgs/LaserScan.h>
-#include <tf2/buffer_core.h>
-#include <tf2_msgs/TFMessage.h>
 
 #include "mbot_core/geometry/angles.h"
 #include "mbot_core/geometry/pose2d.h"
@@ -387,10 +386,8 @@ int run(const Args& args) {
           << "  \"final_heading_error_rad\": " << jsonNumber(final_heading) << ",\n"
           << "  \"bag_duration_s\": " << jsonNumber(duration) << ",\n"
           << "  \"wall_time_s\": " << jsonNumber(wall_s) << ",\n"
-          << "  \"real_time_factor\": " << jsonNumber(wall_s > 0 ? duration / wall_s : NAN)
-          << ",\n"
-          << "  \"mean_update_ms\": " << jsonNumber(scans ? 1e3 * update_sum / scans : NAN)
-          << ",\n"
+          << "  \"real_time_factor\": " << jsonNumber(wall_s > 0 ? duration / wall_s : NAN) << ",\n"
+          << "  \"mean_update_ms\": " << jsonNumber(scans ? 1e3 * update_sum / scans : NAN) << ",\n"
           << "  \"p95_update_ms\": " << jsonNumber(1e3 * p95) << ",\n"
           << "  \"max_update_ms\": " << jsonNumber(1e3 * update_max) << ",\n"
           << "  \"particles\": " << options.slam.filter.num_particles << ",\n"
@@ -404,17 +401,19 @@ int run(const Args& args) {
   metrics << "\n  }\n}\n";
 
   if (!args.quiet) {
-    std::printf("slam_offline: %d scans (%d dropped) of %.1f s in %.2f s wall: %.1fx real time, "
-                "update mean %.3f ms, p95 %.3f ms\n",
-                scans, dropped, duration, wall_s, wall_s > 0 ? duration / wall_s : 0.0,
-                scans ? 1e3 * update_sum / scans : 0.0, 1e3 * p95);
+    std::printf(
+        "slam_offline: %d scans (%d dropped) of %.1f s in %.2f s wall: %.1fx real time, "
+        "update mean %.3f ms, p95 %.3f ms\n",
+        scans, dropped, duration, wall_s, wall_s > 0 ? duration / wall_s : 0.0,
+        scans ? 1e3 * update_sum / scans : 0.0, 1e3 * p95);
     for (const auto& kv : drop_reasons) {
       std::printf("slam_offline: dropped %d: %s\n", kv.second, kv.first.c_str());
     }
     if (errors_n > 0) {
-      std::printf("slam_offline: error vs ground truth: RMSE %.4f m, max %.4f m, final %.4f m, "
-                  "final heading %.4f rad\n",
-                  rmse, max_err, final_err, final_heading);
+      std::printf(
+          "slam_offline: error vs ground truth: RMSE %.4f m, max %.4f m, final %.4f m, "
+          "final heading %.4f rad\n",
+          rmse, max_err, final_err, final_heading);
     } else {
       std::printf("slam_offline: no ground truth in the bag: no errors computed\n");
     }

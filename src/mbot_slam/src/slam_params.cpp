@@ -203,8 +203,7 @@ bool readFlatYaml(const std::string& path, std::map<std::string, std::string>* v
     }
     const std::string key = trim(line.substr(0, colon));
     std::string value = trim(line.substr(colon + 1));
-    if (value.size() >= 2 && (value[0] == '"' || value[0] == '\'') &&
-        value.back() == value[0]) {
+    if (value.size() >= 2 && (value[0] == '"' || value[0] == '\'') && value.back() == value[0]) {
       value = value.substr(1, value.size() - 2);
     }
     if (key.empty()) {

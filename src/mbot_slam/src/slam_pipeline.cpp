@@ -1,12 +1,12 @@
 #include "mbot_slam/slam_pipeline.h"
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-
 #include <tf2/LinearMath/Matrix3x3.h>
 #include <tf2/LinearMath/Quaternion.h>
 #include <tf2/exceptions.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 
 namespace mbot_slam {
 namespace {
@@ -57,8 +57,8 @@ bool SlamPipeline::lookupOdom(double t_s, mbot::geometry::Pose2D* pose) const {
   try {
     const geometry_msgs::TransformStamped t =
         tf_->lookupTransform(options_.odom_frame, options_.base_frame, toRosTime(t_s));
-    const tf2::Quaternion q(t.transform.rotation.x, t.transform.rotation.y,
-                            t.transform.rotation.z, t.transform.rotation.w);
+    const tf2::Quaternion q(t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
+                            t.transform.rotation.w);
     double roll = 0.0, pitch = 0.0, yaw = 0.0;
     tf2::Matrix3x3(q).getRPY(roll, pitch, yaw);
     *pose = {t.transform.translation.x, t.transform.translation.y, yaw};

@@ -224,15 +224,13 @@ double LikelihoodField::interpolatedSum(const float* ex, const float* ey, size_t
       const __m128 dv = _mm_sub_ps(v, fv);
       _mm_store_si128(reinterpret_cast<__m128i*>(idx),
                       _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(fv, vstride), fu)));
-      const __m128 t00 =
-          _mm_setr_ps(table[idx[0]], table[idx[1]], table[idx[2]], table[idx[3]]);
-      const __m128 t10 = _mm_setr_ps(table[idx[0] + 1], table[idx[1] + 1], table[idx[2] + 1],
-                                     table[idx[3] + 1]);
+      const __m128 t00 = _mm_setr_ps(table[idx[0]], table[idx[1]], table[idx[2]], table[idx[3]]);
+      const __m128 t10 =
+          _mm_setr_ps(table[idx[0] + 1], table[idx[1] + 1], table[idx[2] + 1], table[idx[3] + 1]);
       const __m128 t01 = _mm_setr_ps(table[idx[0] + stride], table[idx[1] + stride],
                                      table[idx[2] + stride], table[idx[3] + stride]);
-      const __m128 t11 =
-          _mm_setr_ps(table[idx[0] + stride + 1], table[idx[1] + stride + 1],
-                      table[idx[2] + stride + 1], table[idx[3] + stride + 1]);
+      const __m128 t11 = _mm_setr_ps(table[idx[0] + stride + 1], table[idx[1] + stride + 1],
+                                     table[idx[2] + stride + 1], table[idx[3] + stride + 1]);
       const __m128 bottom = _mm_add_ps(t00, _mm_mul_ps(du, _mm_sub_ps(t10, t00)));
       const __m128 top = _mm_add_ps(t01, _mm_mul_ps(du, _mm_sub_ps(t11, t01)));
       acc = _mm_add_ps(acc, _mm_add_ps(bottom, _mm_mul_ps(dv, _mm_sub_ps(top, bottom))));

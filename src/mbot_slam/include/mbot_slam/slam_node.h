@@ -1,9 +1,6 @@
 // The mbot_slam node: SlamPipeline on live topics and tf (interface in slam_node_main.cpp).
 #pragma once
 
-#include <memory>
-#include <string>
-
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <nav_msgs/Path.h>
@@ -14,6 +11,9 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
+
+#include <memory>
+#include <string>
 
 #include "mbot_msgs/SaveMap.h"
 #include "mbot_slam/SlamConfig.h"

@@ -17,7 +17,7 @@ struct SlamNodeOptions {
     slam.grid.origin_x_m = -grid_width_m / 2;
     slam.grid.origin_y_m = -grid_height_m / 2;
   }
-  std::string mode = "slam";               // slam | localization | mapping
+  std::string mode = "slam";                // slam | localization | mapping
   std::string sensor_model = "simplified";  // simplified | gaussian
   std::string map_file;                     // localization: map_server YAML
   std::string map_frame = "map";

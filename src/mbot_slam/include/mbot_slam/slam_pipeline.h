@@ -8,13 +8,13 @@
 // empty, bad geometry), are dropped with a reason; nothing here throws on bad data.
 #pragma once
 
+#include <sensor_msgs/LaserScan.h>
+#include <tf2/buffer_core.h>
+
 #include <deque>
 #include <functional>
 #include <memory>
 #include <string>
-
-#include <sensor_msgs/LaserScan.h>
-#include <tf2/buffer_core.h>
 
 #include "mbot_core/slam/odom_history.h"
 #include "mbot_core/slam/scan_preparation.h"
@@ -27,7 +27,7 @@ struct ScanOutcome {
   bool processed = false;
   std::string dropped_reason;  // when not processed
   std::string frame_id;
-  double stamp_s = 0.0;  // the reference time (newest ray)
+  double stamp_s = 0.0;         // the reference time (newest ray)
   mbot::geometry::Pose2D odom;  // base in odom at stamp_s
   mbot::slam::SlamUpdate update;
   mbot::slam::ScanPreparationStats preparation;

@@ -1,0 +1,252 @@
+// SlamPipeline and the parameter table without a roscore: scans of any geometry (the simulator's
+// counter-clockwise scan, the RPLidar driver's clockwise one, a 180 deg SICK, an upside-down
+// mount) map the same wall to the same place; scans wait for odometry and are dropped with a
+// reason; parameters parse, range-check and name the key.
+#include "mbot_slam/slam_pipeline.h"
+
+#include <gtest/gtest.h>
+#include <tf2/LinearMath/Quaternion.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+
+#include "mbot_slam/slam_params.h"
+
+namespace {
+
+geometry_msgs::TransformStamped transform(const std::string& parent, const std::string& child,
+                                          double t, double x, double y, double roll, double yaw) {
+  geometry_msgs::TransformStamped ts;
+  ts.header.frame_id = parent;
+  ts.child_frame_id = child;
+  ts.header.stamp.fromSec(t);
+  ts.transform.translation.x = x;
+  ts.transform.translation.y = y;
+  tf2::Quaternion q;
+  q.setRPY(roll, 0.0, yaw);
+  ts.transform.rotation.x = q.x();
+  ts.transform.rotation.y = q.y();
+  ts.transform.rotation.z = q.z();
+  ts.transform.rotation.w = q.w();
+  return ts;
+}
+
+mbot_slam::SlamNodeOptions mappingOptions() {
+  mbot_slam::SlamNodeOptions o;
+  o.mode = "mapping";
+  o.grid_width_m = 6.0;
+  o.grid_height_m = 6.0;
+  o.slam.grid.origin_x_m = -3.0;
+  o.slam.grid.origin_y_m = -3.0;
+  o.scan.max_range_m = 5.0;
+  EXPECT_EQ(o.finalize(), "");
+  return o;
+}
+
+// A scan of a wall along x = 1 (in base_link) as a laser with the given mount and ray order sees
+// it: the laser at the body origin; n = 360 rays cover the full circle, n = 181 the laser's
+// [-90, 90] deg (a SICK).
+sensor_msgs::LaserScan wallScan(double mount_yaw, bool upside_down, bool clockwise, int n) {
+  sensor_msgs::LaserScan s;
+  s.header.frame_id = "laser";
+  s.header.stamp.fromSec(10.0);
+  s.range_min = 0.05f;
+  s.range_max = 12.0f;
+  s.time_increment = 0.0f;
+  const bool full = n >= 360;
+  const double inc = full ? 2.0 * M_PI / n : M_PI / (n - 1);
+  const double first = full ? -M_PI : -M_PI / 2;
+  s.angle_min = static_cast<float>(clockwise ? -first : first);
+  s.angle_increment = static_cast<float>(clockwise ? -inc : inc);
+  for (int k = 0; k < n; ++k) {
+    const double laser_bearing = s.angle_min + k * s.angle_increment;
+    const double body_bearing = mount_yaw + (upside_down ? -laser_bearing : laser_bearing);
+    // The wall at x = 1 is 1 / cos(b) away along body bearing b.
+    const double c = std::cos(body_bearing);
+    s.ranges.push_back(c > 0.2 ? static_cast<float>(1.0 / c)
+                               : std::numeric_limits<float>::infinity());
+  }
+  return s;
+}
+
+struct Rig {
+  tf2::BufferCore tf{ros::Duration(30.0)};
+  void odom(double t, double x = 0.0) {
+    tf.setTransform(transform("odom", "base_link", t, x, 0.0, 0.0, 0.0), "test");
+  }
+  void mount(double yaw, bool upside_down) {
+    tf.setTransform(transform("base_link", "laser", 0.0, 0.0, 0.0, upside_down ? M_PI : 0.0, yaw),
+                    "test", true);
+  }
+};
+
+// The hits of the first processed scan, in the map.
+std::vector<mbot_slam::ScanOutcome> runScan(Rig* rig, const sensor_msgs::LaserScan& scan,
+                                            mbot_slam::SlamPipeline* pipeline) {
+  std::vector<mbot_slam::ScanOutcome> outcomes;
+  pipeline->addScan(scan);
+  pipeline->process(scan.header.stamp.toSec() + 0.2, false,
+                    [&](const mbot_slam::ScanOutcome& o) { outcomes.push_back(o); });
+  (void)rig;
+  return outcomes;
+}
+
+TEST(SlamPipeline, EveryScanGeometryMapsTheWallAtXEquals1) {
+  struct Case {
+    double yaw;
+    bool upside_down, clockwise;
+    int n;
+  };
+  for (const Case& c :
+       {Case{0.0, false, false, 360}, Case{0.0, false, true, 360}, Case{M_PI, false, false, 360},
+        Case{M_PI, false, true, 360}, Case{0.0, false, false, 181}, Case{0.0, true, false, 181},
+        Case{M_PI / 4, true, true, 181}}) {
+    SCOPED_TRACE(testing::Message() << "yaw " << c.yaw << " upside down " << c.upside_down
+                                    << " clockwise " << c.clockwise << " n " << c.n);
+    Rig rig;
+    rig.mount(c.yaw, c.upside_down);
+    rig.odom(9.9);
+    rig.odom(10.1);
+    mbot_slam::SlamPipeline pipeline(mappingOptions(), &rig.tf);
+    const auto outcomes =
+        runScan(&rig, wallScan(c.yaw, c.upside_down, c.clockwise, c.n), &pipeline);
+    ASSERT_EQ(outcomes.size(), 1u);
+    ASSERT_TRUE(outcomes[0].processed) << outcomes[0].dropped_reason;
+    EXPECT_GT(outcomes[0].update.mapping.rays_hit, c.n / 4);
+    const mbot::mapping::LogOddsGrid& grid = *pipeline.slam().grid();
+    int col = 0, row = 0;
+    // Occupied at x = 1.025 (the cell beyond the wall line), free at x = 0.5, on y = 0.
+    grid.worldToCell(1.01, 0.01, &col, &row);
+    EXPECT_GT(grid.at(col, row), 0.0f);
+    grid.worldToCell(0.5, 0.01, &col, &row);
+    EXPECT_LT(grid.at(col, row), 0.0f);
+    // Mirror-image check: the wall is not at x = -1.
+    grid.worldToCell(-1.01, 0.01, &col, &row);
+    EXPECT_FALSE(grid.at(col, row) > 0.0f);
+  }
+}
+
+TEST(SlamPipeline, PlanarMountOfAnUpsideDownLaser) {
+  bool mirrored = true;
+  mbot::geometry::Pose2D m = mbot_slam::planarMount(
+      transform("base_link", "laser", 0, 0.1, -0.02, 0.0, M_PI).transform, &mirrored);
+  EXPECT_FALSE(mirrored);
+  EXPECT_NEAR(std::abs(m.theta), M_PI, 1e-9);
+  EXPECT_NEAR(m.x, 0.1, 1e-12);
+  EXPECT_NEAR(m.y, -0.02, 1e-12);
+  m = mbot_slam::planarMount(transform("base_link", "laser", 0, 0, 0, M_PI, 0.5).transform,
+                             &mirrored);
+  EXPECT_TRUE(mirrored);
+  EXPECT_NEAR(m.theta, 0.5, 1e-9);
+}
+
+TEST(SlamPipeline, ScansWaitForOdometryThenAreDroppedWithAReason) {
+  Rig rig;
+  rig.mount(0.0, false);
+  rig.odom(9.0);
+  rig.odom(9.5);
+  mbot_slam::SlamPipeline pipeline(mappingOptions(), &rig.tf);
+  std::vector<mbot_slam::ScanOutcome> outcomes;
+  auto collect = [&](const mbot_slam::ScanOutcome& o) { outcomes.push_back(o); };
+  pipeline.addScan(wallScan(0.0, false, false, 181));  // stamp 10.0: odometry ends at 9.5
+  pipeline.process(10.1, false, collect);
+  EXPECT_TRUE(outcomes.empty());  // waits
+  EXPECT_EQ(pipeline.queued(), 1u);
+  rig.odom(10.2);
+  pipeline.process(10.2, false, collect);
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_TRUE(outcomes[0].processed) << outcomes[0].dropped_reason;
+
+  // No odometry for a later scan: dropped once scan_wait_s (0.5 s) has passed, naming tf.
+  sensor_msgs::LaserScan late = wallScan(0.0, false, false, 181);
+  late.header.stamp.fromSec(11.0);
+  pipeline.addScan(late);
+  pipeline.process(11.3, false, collect);
+  EXPECT_EQ(outcomes.size(), 1u);
+  pipeline.process(11.6, false, collect);
+  ASSERT_EQ(outcomes.size(), 2u);
+  EXPECT_FALSE(outcomes[1].processed);
+  EXPECT_NE(outcomes[1].dropped_reason.find("odom -> base_link"), std::string::npos);
+
+  // Unknown laser frame and an empty or all-NaN scan: dropped with a reason, nothing thrown.
+  rig.odom(12.5);
+  sensor_msgs::LaserScan other = wallScan(0.0, false, false, 181);
+  other.header.stamp.fromSec(12.0);
+  other.header.frame_id = "front_laser";
+  sensor_msgs::LaserScan empty = other;
+  empty.header.frame_id = "laser";
+  empty.ranges.clear();
+  sensor_msgs::LaserScan nans = other;
+  nans.header.frame_id = "laser";
+  for (float& r : nans.ranges) r = std::numeric_limits<float>::quiet_NaN();
+  for (const auto& s : {other, empty, nans}) pipeline.addScan(s);
+  pipeline.process(12.5, false, collect);
+  ASSERT_EQ(outcomes.size(), 5u);
+  EXPECT_NE(outcomes[2].dropped_reason.find("front_laser"), std::string::npos);
+  EXPECT_NE(outcomes[3].dropped_reason.find("empty"), std::string::npos);
+  EXPECT_NE(outcomes[4].dropped_reason.find("no usable ray"), std::string::npos);
+}
+
+TEST(SlamParams, TextValuesAreCheckedAndNamed) {
+  mbot_slam::SlamNodeOptions o;
+  std::string error;
+  EXPECT_TRUE(mbot_slam::setParamsFromText(
+      {{"k1", "0.02"}, {"num_particles", "300"}, {"deskew", "false"}, {"mode", "mapping"}}, false,
+      &o, &error))
+      << error;
+  EXPECT_DOUBLE_EQ(o.slam.filter.action.k1, 0.02);
+  EXPECT_EQ(o.slam.filter.num_particles, 300);
+  EXPECT_FALSE(o.scan.deskew);
+  EXPECT_EQ(o.finalize(), "");
+  EXPECT_EQ(o.slam.mode, mbot::slam::SlamMode::kMapping);
+
+  EXPECT_FALSE(mbot_slam::setParamsFromText({{"k1", "-1"}}, false, &o, &error));
+  EXPECT_NE(error.find("'k1'"), std::string::npos) << error;
+  EXPECT_FALSE(mbot_slam::setParamsFromText({{"num_particles", "1.5"}}, false, &o, &error));
+  EXPECT_NE(error.find("'num_particles'"), std::string::npos) << error;
+  EXPECT_FALSE(mbot_slam::setParamsFromText({{"kl", "1"}}, false, &o, &error));
+  EXPECT_NE(error.find("unknown parameter 'kl'"), std::string::npos) << error;
+  EXPECT_FALSE(mbot_slam::setParamsFromText({{"grid_width_m", "30"}}, true, &o, &error));
+  EXPECT_NE(error.find("start-up"), std::string::npos) << error;
+
+  mbot_slam::SlamNodeOptions bad;
+  bad.mode = "slamm";
+  EXPECT_NE(bad.finalize().find("'mode'"), std::string::npos);
+  bad = mbot_slam::SlamNodeOptions();
+  bad.mode = "localization";
+  EXPECT_NE(bad.finalize().find("'map_file'"), std::string::npos);
+}
+
+TEST(SlamParams, FlatYamlFileAndTheShippedConfig) {
+  const std::string path = testing::TempDir() + "/slam_params_test.yaml";
+  {
+    std::ofstream f(path);
+    f << "# comment\nk1: 0.01   # trailing\n\nsensor_model: \"gaussian\"\nmap_file: 'a#b.yaml'\n";
+  }
+  std::map<std::string, std::string> values;
+  std::string error;
+  ASSERT_TRUE(mbot_slam::readFlatYaml(path, &values, &error)) << error;
+  EXPECT_EQ(values["k1"], "0.01");
+  EXPECT_EQ(values["sensor_model"], "gaussian");
+  EXPECT_EQ(values["map_file"], "a#b.yaml");
+  {
+    std::ofstream f(path);
+    f << "k1: 0.01\nnested:\n  k2: 3\n";
+  }
+  values.clear();
+  EXPECT_FALSE(mbot_slam::readFlatYaml(path, &values, &error));
+  EXPECT_NE(error.find(":3:"), std::string::npos) << error;
+  std::remove(path.c_str());
+
+  // The shipped config parses, every key is known, and it validates.
+  values.clear();
+  ASSERT_TRUE(mbot_slam::readFlatYaml(MBOT_SLAM_CONFIG, &values, &error)) << error;
+  mbot_slam::SlamNodeOptions o;
+  ASSERT_TRUE(mbot_slam::setParamsFromText(values, false, &o, &error)) << error;
+  EXPECT_EQ(o.finalize(), "");
+  EXPECT_EQ(values.size(), mbot_slam::paramsAsText(o).size());  // every key is in the file
+}
+
+}  // namespace
