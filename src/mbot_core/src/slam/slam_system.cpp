@@ -1,5 +1,6 @@
 #include "mbot_core/slam/slam_system.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -131,8 +132,7 @@ bool SlamSystem::setKnownMap(const mapping::OccupancyMap& map, std::string* erro
     if (error) *error = "the map is empty or malformed";
     return false;
   }
-  ParticleFilter probe(options_.filter, seed_);
-  if (probe.setFreeSpace(map) == 0) {
+  if (std::none_of(map.cells.begin(), map.cells.end(), [](int8_t v) { return v >= 0 && v < 50; })) {
     if (error) *error = "the map has no free cell to localize in";
     return false;
   }
