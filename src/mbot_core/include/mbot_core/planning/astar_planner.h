@@ -1,0 +1,144 @@
+// A* on an obstacle distance grid (seed report II-C, Algorithm 3), 8-connected.
+//
+// Moves: the 4 cardinal moves (length 1 cell) and the 4 diagonal moves (sqrt 2 cells); a
+// diagonal move needs both cardinal cells beside it passable (no corner cutting), as in the
+// Moving AI benchmarks. A cell is passable when it is on the map, not an obstacle, and its
+// obstacle distance d (m, between cell centres, see ObstacleDistanceGrid) is >= min_clearance_m.
+//
+// Cost of a move from cell a to cell b, in metres:
+//   step_m * (1 + (penalty(a) + penalty(b)) / 2),      step_m = 1 or sqrt 2 times the resolution
+//   penalty(d) = cost_weight * ((min_clearance_m + cost_band_m - d) / cost_band_m)^cost_exponent
+//                for min_clearance_m <= d < min_clearance_m + cost_band_m, else 0
+// i.e. travelling one metre at the edge of the clearance costs (1 + cost_weight) m, falling to
+// 1 m at the far edge of the band (BotLab's distance cost, normalised to the band so the weight
+// has no units). The heuristic is the octile distance times the resolution: every move costs at
+// least its length, so it is admissible and consistent and the returned path has minimum cost.
+// With cost_weight = 0 (or cost_band_m = 0) and min_clearance_m = 0 (pureGrid()) the cost is
+// the octile path length and the path is a shortest 8-connected path.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mbot_core/planning/obstacle_distance_grid.h"
+
+namespace mbot::planning {
+
+struct Cell {
+  int col = 0;
+  int row = 0;
+  bool operator==(const Cell& o) const { return col == o.col && row == o.row; }
+  bool operator!=(const Cell& o) const { return !(*this == o); }
+};
+
+struct WorldPoint {
+  double x_m = 0.0;  // map frame
+  double y_m = 0.0;
+};
+
+enum class PlanStatus {
+  kOk,
+  kStartInObstacle,  // start cell is an obstacle or closer than min_clearance_m to one
+  kGoalInObstacle,   // same for the goal
+  kStartOffMap,
+  kGoalOffMap,
+  kUnreachable,  // the whole component of the start was searched without reaching the goal
+  kTimedOut,     // max_expansions nodes were expanded without reaching the goal
+};
+// "ok", "start_in_obstacle", "goal_in_obstacle", "start_off_map", "goal_off_map",
+// "unreachable", "timed_out".
+const char* toString(PlanStatus status);
+
+struct AStarOptions {
+  // Robot radius plus margin: cells closer than this to an obstacle are impassable (>= 0).
+  double min_clearance_m = 0.1;
+  // Width of the band beyond the clearance where moving costs extra (>= 0; 0 = no band).
+  double cost_band_m = 0.15;
+  // Extra cost per metre at the clearance edge (>= 0; 0 = no obstacle cost).
+  double cost_weight = 3.0;
+  // Shape of the extra cost across the band (> 0; 1 = linear, 2 = quadratic).
+  double cost_exponent = 2.0;
+  // Plan budget: after this many node expansions without reaching the goal the plan returns
+  // kTimedOut (0 = no limit). A time budget converts to this outside the planner (no clocks).
+  int max_expansions = 0;
+
+  // No obstacle cost, no clearance: only obstacle cells are impassable; cost = octile length.
+  static AStarOptions pureGrid();
+
+  // Empty when valid, else a message naming the first bad field (prefix + field name).
+  std::string validate(const std::string& prefix = "") const;
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kUnreachable;
+  std::string message;  // empty on kOk, else why (with the cells involved)
+  // Start to goal inclusive, every consecutive pair one 8-connected move; empty unless kOk.
+  std::vector<Cell> cells;
+  std::vector<WorldPoint> points;  // the cells' centres in the map frame (m)
+  double cost = 0.0;               // the path cost (m, see the header comment); 0 unless kOk
+  double length_m = 0.0;           // geometric length of the cell path (m)
+  int nodes_expanded = 0;          // nodes taken off the open list and expanded
+  bool ok() const { return status == PlanStatus::kOk; }
+};
+
+// Whether cell (col, row) is passable with the given clearance (the rule in the header comment;
+// a 1e-6 m tolerance absorbs float rounding of the distances).
+inline bool isPassable(const ObstacleDistanceGrid& grid, int col, int row, double min_clearance_m) {
+  return !grid.isObstacle(col, row) &&
+         static_cast<double>(grid.distanceM(col, row)) + 1e-6 >= min_clearance_m;
+}
+
+class AStarPlanner {
+ public:
+  // `options` must be valid; throws std::invalid_argument with validate()'s message otherwise.
+  explicit AStarPlanner(const AStarOptions& options = {});
+
+  const AStarOptions& options() const { return options_; }
+
+  // Takes the grid geometry and precomputes the per-cell move costs (O(cells)); call again
+  // whenever the map changes. The planner keeps no reference to `grid`.
+  void setGrid(const ObstacleDistanceGrid& grid);
+  bool hasGrid() const { return width_ > 0 && height_ > 0; }
+
+  // Minimum-cost path between two cells. Checks, in this order: start off the map, goal off
+  // the map, start impassable, goal impassable; start == goal gives kOk with a one-cell path.
+  // Without a grid every cell is off the map. The node arrays are kept between calls: after
+  // the first plan on a grid a plan allocates only its result (and the open list if it grows).
+  PlanResult plan(const Cell& start, const Cell& goal);
+  // The same between world points (map frame, m), each taken to the cell containing it.
+  PlanResult plan(const WorldPoint& start, const WorldPoint& goal);
+
+  // Grid geometry of the last setGrid() (for world <-> cell conversion).
+  bool worldToCell(const WorldPoint& p, Cell* cell) const;
+  WorldPoint cellToWorld(const Cell& cell) const;
+
+ private:
+  struct OpenEntry {
+    double f;
+    double g;
+    int32_t index;
+  };
+
+  PlanResult fail(PlanStatus status, const std::string& message) const;
+
+  const AStarOptions options_;
+  int width_ = 0;
+  int height_ = 0;
+  double resolution_m_ = 1.0;
+  double origin_x_m_ = 0.0;
+  double origin_y_m_ = 0.0;
+  double cos_yaw_ = 1.0;
+  double sin_yaw_ = 0.0;
+  // Per cell: the obstacle penalty (>= 0), or a negative value when impassable.
+  std::vector<float> penalty_;
+  // Search state, valid for a cell only when stamp_[i] == search_id_ (no clearing per plan).
+  std::vector<uint32_t> stamp_;
+  std::vector<double> g_;
+  std::vector<int32_t> parent_;  // -1 for the start
+  std::vector<unsigned char> closed_;
+  uint32_t search_id_ = 0;
+  std::vector<OpenEntry> open_;
+};
+
+}  // namespace mbot::planning
