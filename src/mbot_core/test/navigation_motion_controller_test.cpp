@@ -1,0 +1,321 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "mbot_core/geometry/angles.h"
+#include "mbot_core/navigation/motion_controller.h"
+
+namespace mbot::navigation {
+namespace {
+
+using geometry::Pose2D;
+
+TEST(NavigationStability, TableVGainsAreStable) {
+  const PolarGains table_v;  // defaults: k_d 3.0, k_alpha 50, k_beta -10
+  EXPECT_DOUBLE_EQ(table_v.k_rho, 3.0);
+  EXPECT_DOUBLE_EQ(table_v.k_alpha, 50.0);
+  EXPECT_DOUBLE_EQ(table_v.k_beta, -10.0);
+  EXPECT_EQ(checkStrongStability(table_v), "");
+  EXPECT_EQ(MotionControllerOptions{}.validate(""), "");
+}
+
+TEST(NavigationStability, EachViolatedInequalityNamesItself) {
+  // (1) only: k_rho <= 0 (the third still holds: 50 - 16.67 + 0.64 > 0).
+  std::string e = checkStrongStability(PolarGains{-1.0, 50.0, -10.0});
+  EXPECT_NE(e.find("(1) k_rho > 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("k_rho = -1"), std::string::npos) << e;
+  EXPECT_EQ(e.find("(2)"), std::string::npos) << e;
+  EXPECT_EQ(e.find("(3)"), std::string::npos) << e;
+
+  // (2) only: k_beta >= 0.
+  e = checkStrongStability(PolarGains{3.0, 50.0, 1.0});
+  EXPECT_NE(e.find("(2) k_beta < 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("k_beta = 1"), std::string::npos) << e;
+  EXPECT_EQ(e.find("(1)"), std::string::npos) << e;
+  EXPECT_EQ(e.find("(3)"), std::string::npos) << e;
+
+  // (3) only: 10 + 5/3 (-10) - 2/pi 3 = -8.58 < 0.
+  e = checkStrongStability(PolarGains{3.0, 10.0, -10.0});
+  EXPECT_NE(e.find("(3) k_alpha + 5/3 k_beta - 2/pi k_rho > 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("= -8.57"), std::string::npos) << e;
+  EXPECT_EQ(e.find("(1)"), std::string::npos) << e;
+  EXPECT_EQ(e.find("(2)"), std::string::npos) << e;
+
+  // Boundary: exactly zero is not "> 0".
+  const double k_alpha_zero = -5.0 / 3.0 * -10.0 + 2.0 / M_PI * 3.0;
+  e = checkStrongStability(PolarGains{3.0, k_alpha_zero - 1e-9, -10.0});
+  EXPECT_NE(e.find("(3)"), std::string::npos) << e;
+  EXPECT_EQ(checkStrongStability(PolarGains{3.0, k_alpha_zero + 1e-6, -10.0}), "");
+
+  // All three at once, and non-finite gains.
+  e = checkStrongStability(PolarGains{0.0, 0.0, 0.0});
+  EXPECT_NE(e.find("(1)"), std::string::npos) << e;
+  EXPECT_NE(e.find("(2)"), std::string::npos) << e;
+  EXPECT_NE(e.find("(3)"), std::string::npos) << e;
+  EXPECT_NE(checkStrongStability(PolarGains{NAN, 50.0, -10.0}), "");
+}
+
+TEST(NavigationMotionController, RefusesUnstableGainsAndBadLimits) {
+  MotionControllerOptions o;
+  o.gains = PolarGains{3.0, 10.0, -10.0};
+  try {
+    MotionController c(o);
+    FAIL() << "unstable gains accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gains: Eq. 5 (3)"), std::string::npos) << e.what();
+  }
+  MotionControllerOptions limits;
+  limits.max_linear_speed_m_s = 0.0;
+  limits.turn_in_place_exit_rad = 1.0;  // > enter
+  const std::string err = limits.validate("controller.");
+  EXPECT_NE(err.find("controller.max_linear_speed_m_s"), std::string::npos) << err;
+  EXPECT_NE(err.find("controller.turn_in_place_exit_rad"), std::string::npos) << err;
+  EXPECT_THROW(MotionController{limits}, std::invalid_argument);
+}
+
+TEST(NavigationMotionController, PolarStateMatchesFigure2) {
+  // Robot at the origin facing +y, target at (1, 1) with heading 0.
+  const PolarState s = toPolar(Pose2D{0.0, 0.0, M_PI / 2}, 1.0, 1.0, 0.0);
+  EXPECT_NEAR(s.rho, std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(s.alpha, -M_PI / 4, 1e-12);  // target direction is 45 deg right of the heading
+  EXPECT_NEAR(s.beta, -M_PI / 4, 1e-12);   // final heading 0 is 45 deg right of that direction
+}
+
+// Kinematic unicycle with exact arc integration, and every limit checked at every step.
+struct SimOutcome {
+  Pose2D pose;
+  bool reached = false;
+  int steps = 0;
+  double travelled_m = 0.0;
+  double max_corridor_error_m = 0.0;
+  double arrival_heading_error_rad = -1.0;  // |final heading - theta| when the position was reached
+};
+
+Pose2D integrate(const Pose2D& p, double v, double w, double dt) {
+  Pose2D n = p;
+  if (std::abs(w) < 1e-9) {
+    n.x += v * dt * std::cos(p.theta);
+    n.y += v * dt * std::sin(p.theta);
+  } else {
+    n.x += v / w * (std::sin(p.theta + w * dt) - std::sin(p.theta));
+    n.y -= v / w * (std::cos(p.theta + w * dt) - std::cos(p.theta));
+  }
+  n.theta = geometry::wrapAngle(p.theta + w * dt);
+  return n;
+}
+
+double distanceToPolyline(const std::vector<Waypoint>& wps, double x, double y) {
+  double best = std::hypot(x - wps[0].x, y - wps[0].y);
+  for (size_t i = 0; i + 1 < wps.size(); ++i) {
+    const double ax = wps[i].x, ay = wps[i].y, bx = wps[i + 1].x, by = wps[i + 1].y;
+    const double l2 = (bx - ax) * (bx - ax) + (by - ay) * (by - ay);
+    double t = l2 > 0 ? ((x - ax) * (bx - ax) + (y - ay) * (by - ay)) / l2 : 0.0;
+    t = std::min(1.0, std::max(0.0, t));
+    best = std::min(best, std::hypot(x - (ax + t * (bx - ax)), y - (ay + t * (by - ay))));
+  }
+  return best;
+}
+
+SimOutcome simulate(MotionController* c, Pose2D pose, double dt, double max_time_s,
+                    const std::vector<Waypoint>* corridor = nullptr) {
+  const MotionControllerOptions& o = c->options();
+  SimOutcome out;
+  double last_v = 0.0, last_w = 0.0;
+  const double eps = 1e-9;
+  for (out.steps = 0; out.steps * dt < max_time_s; ++out.steps) {
+    const ControlCommand cmd = c->update(pose, dt);
+    EXPECT_NE(cmd.status, ControllerStatus::kInvalidInput);
+    EXPECT_GE(cmd.v_m_s, 0.0);  // forward only
+    EXPECT_LE(cmd.v_m_s, o.max_linear_speed_m_s + eps);
+    EXPECT_LE(std::abs(cmd.w_rad_s), o.max_angular_speed_rad_s + eps);
+    EXPECT_LE(std::abs(cmd.v_m_s - last_v), o.max_linear_accel_m_s2 * dt + eps);
+    EXPECT_LE(std::abs(cmd.w_rad_s - last_w), o.max_angular_accel_rad_s2 * dt + eps);
+    EXPECT_GE(cmd.progress, 0.0);
+    EXPECT_LE(cmd.progress, 1.0);
+    if (cmd.status == ControllerStatus::kTurningInPlace ||
+        cmd.status == ControllerStatus::kTurningToFinalHeading) {
+      // Turning in place asks for v = 0; a robot still moving brakes at the limit.
+      EXPECT_LE(cmd.v_m_s, std::max(0.0, last_v - o.max_linear_accel_m_s2 * dt) + eps);
+    }
+    last_v = cmd.v_m_s;
+    last_w = cmd.w_rad_s;
+    if (out.arrival_heading_error_rad < 0.0 &&
+        (cmd.status == ControllerStatus::kTurningToFinalHeading ||
+         cmd.status == ControllerStatus::kGoalReached)) {
+      out.arrival_heading_error_rad = std::abs(cmd.polar.beta);
+    }
+    if (cmd.status == ControllerStatus::kGoalReached && cmd.v_m_s == 0.0 && cmd.w_rad_s == 0.0) {
+      out.reached = true;
+      break;
+    }
+    const Pose2D next = integrate(pose, cmd.v_m_s, cmd.w_rad_s, dt);
+    out.travelled_m += std::hypot(next.x - pose.x, next.y - pose.y);
+    pose = next;
+    if (corridor) {
+      out.max_corridor_error_m =
+          std::max(out.max_corridor_error_m, distanceToPolyline(*corridor, pose.x, pose.y));
+    }
+  }
+  out.pose = pose;
+  return out;
+}
+
+TEST(NavigationMotionController, ReachesGoalPoseFromManyStartPoses) {
+  const MotionControllerOptions o;
+  const double dt = 0.05;  // 20 Hz, as the node runs it
+  int cases = 0;
+  int total_steps = 0;
+  double arrival_error_sum = 0.0;
+  double initial_beta_sum = 0.0;
+  double max_arrival_error = 0.0;
+  for (double x : {-1.5, -0.6, 0.0, 0.7, 1.6}) {
+    for (double y : {-1.2, 0.0, 0.9}) {
+      for (int k = 0; k < 8; ++k) {
+        const Pose2D start{x, y, -M_PI + k * M_PI / 4 + 0.1};
+        for (bool with_heading : {true, false}) {
+          MotionController c(o);
+          Path path;
+          path.waypoints = {Waypoint{0.3, 0.2}};
+          if (with_heading) path.final_heading_rad = 0.5;
+          ASSERT_TRUE(c.setPath(path));
+          const SimOutcome r = simulate(&c, start, dt, 60.0);
+          const double straight = std::hypot(0.3 - x, 0.2 - y);
+          SCOPED_TRACE(::testing::Message() << "start (" << start.x << ", " << start.y << ", "
+                                            << start.theta << ") heading " << with_heading);
+          ASSERT_TRUE(r.reached) << "not reached after " << r.steps << " steps, at (" << r.pose.x
+                                 << ", " << r.pose.y << ", " << r.pose.theta << ")";
+          // A little coasting after the tolerance is crossed is allowed.
+          EXPECT_LT(std::hypot(r.pose.x - 0.3, r.pose.y - 0.2), o.goal_position_tolerance_m + 0.01);
+          if (with_heading) {
+            EXPECT_LT(std::abs(geometry::angleDiff(0.5, r.pose.theta)),
+                      o.goal_heading_tolerance_rad + 0.02);
+          }
+          // No oscillation blow-up: the route stays short compared with the straight line.
+          EXPECT_LT(r.travelled_m, 2.0 * straight + 0.5);
+          if (with_heading) {
+            ASSERT_GE(r.arrival_heading_error_rad, 0.0);
+            arrival_error_sum += r.arrival_heading_error_rad;
+            initial_beta_sum += std::abs(toPolar(start, 0.3, 0.2, 0.5).beta);
+            max_arrival_error = std::max(max_arrival_error, r.arrival_heading_error_rad);
+          }
+          total_steps += r.steps;
+          ++cases;
+        }
+      }
+    }
+  }
+  EXPECT_GE(cases, 200);
+  // The beta term of Eq. 4 turns the approach towards the final heading: on arrival the heading
+  // error is well below the initial |beta| (with Table V's k_alpha / k_beta ratio it decays
+  // roughly as rho^0.2, so only partly; the final turn in place does the rest). With the sign of
+  // the beta term flipped this mean is larger than the initial one.
+  EXPECT_LT(arrival_error_sum, 0.7 * initial_beta_sum);
+  printf("cases %d mean steps %.1f mean arrival heading error %.3f max %.3f initial %.3f\n", cases,
+         double(total_steps) / cases, arrival_error_sum / (cases / 2), max_arrival_error,
+         initial_beta_sum / (cases / 2));
+}
+
+TEST(NavigationMotionController, ReachesGoalAtOtherControlRates) {
+  for (double dt : {0.01, 0.02, 0.1}) {
+    MotionController c(MotionControllerOptions{});
+    Path path;
+    path.waypoints = {Waypoint{0.0, 0.0}, Waypoint{1.0, -0.5}};
+    path.final_heading_rad = M_PI;
+    ASSERT_TRUE(c.setPath(path));
+    const SimOutcome r = simulate(&c, Pose2D{0.0, 0.0, 2.0}, dt, 60.0);
+    EXPECT_TRUE(r.reached) << "dt " << dt << " steps " << r.steps;
+    EXPECT_LT(std::hypot(r.pose.x - 1.0, r.pose.y + 0.5), 0.04) << "dt " << dt;
+    EXPECT_LT(std::abs(geometry::angleDiff(M_PI, r.pose.theta)), 0.07) << "dt " << dt;
+  }
+}
+
+TEST(NavigationMotionController, FollowsLShapedPathWithinCorridor) {
+  MotionController c(MotionControllerOptions{});
+  Path path;
+  path.waypoints = {Waypoint{0.0, 0.0}, Waypoint{0.5, 0.0}, Waypoint{1.0, 0.0}, Waypoint{1.5, 0.0},
+                    Waypoint{1.5, 0.5}, Waypoint{1.5, 1.0}, Waypoint{1.5, 1.5}};
+  ASSERT_TRUE(c.setPath(path));
+  // Start slightly off the path and misaligned.
+  const SimOutcome r = simulate(&c, Pose2D{0.0, 0.03, 0.2}, 0.05, 60.0, &path.waypoints);
+  ASSERT_TRUE(r.reached);
+  EXPECT_LT(std::hypot(r.pose.x - 1.5, r.pose.y - 1.5), 0.04);
+  EXPECT_LT(r.max_corridor_error_m, 0.08);
+  EXPECT_LT(r.travelled_m, 3.3);
+  // Intermediate waypoints are passed without stopping: the straight leg is driven at full speed.
+  MotionController c2(MotionControllerOptions{});
+  ASSERT_TRUE(c2.setPath(path));
+  Pose2D pose{0.0, 0.0, 0.0};
+  double max_v_near_wp1 = 0.0;
+  for (int i = 0; i < 400; ++i) {
+    const ControlCommand cmd = c2.update(pose, 0.05);
+    if (std::abs(pose.x - 0.5) < 0.05 && std::abs(pose.y) < 0.05) {
+      max_v_near_wp1 = std::max(max_v_near_wp1, cmd.v_m_s);
+    }
+    pose = integrate(pose, cmd.v_m_s, cmd.w_rad_s, 0.05);
+  }
+  EXPECT_GT(max_v_near_wp1, 0.2);
+}
+
+TEST(NavigationMotionController, TurnsInPlaceWhenTargetIsBehind) {
+  const MotionControllerOptions o;
+  MotionController c(o);
+  Path path;
+  path.waypoints = {Waypoint{-1.0, 0.1}};
+  ASSERT_TRUE(c.setPath(path));
+  Pose2D pose{0.0, 0.0, 0.0};
+  ControlCommand cmd = c.update(pose, 0.05);
+  EXPECT_EQ(cmd.status, ControllerStatus::kTurningInPlace);
+  EXPECT_EQ(cmd.v_m_s, 0.0);
+  EXPECT_GT(cmd.w_rad_s, 0.0);  // target is at +174 deg: turn CCW
+  EXPECT_NEAR(cmd.w_rad_s, o.max_angular_accel_rad_s2 * 0.05, 1e-12);  // from rest
+  int turning_steps = 0;
+  while (cmd.status == ControllerStatus::kTurningInPlace && turning_steps < 400) {
+    pose = integrate(pose, cmd.v_m_s, cmd.w_rad_s, 0.05);
+    cmd = c.update(pose, 0.05);
+    ++turning_steps;
+  }
+  EXPECT_EQ(cmd.status, ControllerStatus::kDriving);
+  EXPECT_LT(turning_steps, 60);
+  EXPECT_EQ(pose.x, 0.0);  // no translation while turning
+  EXPECT_EQ(pose.y, 0.0);
+  const double heading_error = geometry::angleDiff(std::atan2(0.1, -1.0), pose.theta);
+  EXPECT_LT(std::abs(heading_error), o.turn_in_place_exit_rad);
+}
+
+TEST(NavigationMotionController, StatusIdleInvalidAndClear) {
+  MotionController c(MotionControllerOptions{});
+  ControlCommand cmd = c.update(Pose2D{}, 0.05);
+  EXPECT_EQ(cmd.status, ControllerStatus::kIdle);
+  EXPECT_EQ(cmd.v_m_s, 0.0);
+  Path bad;
+  bad.waypoints = {Waypoint{NAN, 0.0}};
+  EXPECT_FALSE(c.setPath(bad));
+  EXPECT_FALSE(c.hasPath());
+  Path path;
+  path.waypoints = {Waypoint{2.0, 0.0}};
+  ASSERT_TRUE(c.setPath(path));
+  EXPECT_EQ(c.update(Pose2D{NAN, 0.0, 0.0}, 0.05).status, ControllerStatus::kInvalidInput);
+  EXPECT_EQ(c.update(Pose2D{}, 0.0).status, ControllerStatus::kInvalidInput);
+  Pose2D pose;
+  for (int i = 0; i < 20; ++i) {
+    pose = integrate(pose, cmd.v_m_s, cmd.w_rad_s, 0.05);
+    cmd = c.update(pose, 0.05);
+  }
+  EXPECT_EQ(cmd.status, ControllerStatus::kDriving);
+  EXPECT_EQ(cmd.target_index, 0);
+  EXPECT_GT(cmd.progress, 0.0);
+  EXPECT_LT(cmd.progress, 1.0);
+  EXPECT_NEAR(cmd.distance_to_goal_m, 2.0 - pose.x, 0.01);
+  // Clearing ramps down at the acceleration limit instead of a step to zero.
+  c.clear();
+  const double v_before = cmd.v_m_s;
+  cmd = c.update(pose, 0.05);
+  EXPECT_EQ(cmd.status, ControllerStatus::kIdle);
+  EXPECT_NEAR(cmd.v_m_s, std::max(0.0, v_before - 0.5 * 0.05), 1e-12);
+  c.reset();
+  EXPECT_EQ(c.update(pose, 0.05).v_m_s, 0.0);
+}
+
+}  // namespace
+}  // namespace mbot::navigation
