@@ -1,0 +1,241 @@
+// A* plan time (default options: clearance 0.1 m, cost band 0.15 m) on generated 10 m x 10 m
+// grids at 0.05 m (200 x 200 cells), corner to corner, and in pure-grid mode on the Moving AI
+// maze512-4-0 (when ../shared/datasets is present). Also the obstacle distance grid build.
+//
+//   planning_bench --benchmark_min_time=0.5
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/planning/astar_planner.h"
+#include "mbot_core/planning/obstacle_distance_grid.h"
+#include "mbot_core/planning/path_simplifier.h"
+
+namespace {
+
+using mbot::mapping::OccupancyMap;
+using mbot::planning::AStarOptions;
+using mbot::planning::AStarPlanner;
+using mbot::planning::Cell;
+using mbot::planning::ObstacleDistanceGrid;
+using mbot::planning::PlanResult;
+
+constexpr int kN = 200;  // 10 m at 0.05 m
+
+OccupancyMap emptyGrid() {
+  OccupancyMap m;
+  m.width = m.height = kN;
+  m.resolution_m = 0.05;
+  m.cells.assign(kN * kN, mbot::mapping::kFreeCell);
+  return m;
+}
+
+void set(OccupancyMap* m, int col, int row) {
+  if (m->inBounds(col, row)) m->cells[row * m->width + col] = mbot::mapping::kOccupiedCell;
+}
+
+// 10 x 10 cm blocks on 6% of a 0.1 m lattice, none within 0.5 m of the start and goal corners.
+OccupancyMap randomGrid() {
+  OccupancyMap m = emptyGrid();
+  std::mt19937 rng(3);
+  std::bernoulli_distribution occ(0.06);
+  for (int r = 0; r < kN; r += 2) {
+    for (int c = 0; c < kN; c += 2) {
+      const bool near_ends = (r < 10 && c < 10) || (r >= kN - 10 && c >= kN - 10);
+      if (near_ends || !occ(rng)) continue;
+      for (int dr = 0; dr < 2; ++dr) {
+        for (int dc = 0; dc < 2; ++dc) set(&m, c + dc, r + dr);
+      }
+    }
+  }
+  return m;
+}
+
+// A serpentine: walls across the map every 1 m with a 0.4 m gap at alternating ends.
+OccupancyMap narrowGrid() {
+  OccupancyMap m = emptyGrid();
+  for (int k = 1; k < 10; ++k) {
+    const int row = k * 20;
+    for (int c = 0; c < kN; ++c) {
+      const bool gap = (k % 2 == 1) ? c >= kN - 8 : c < 8;
+      if (!gap) set(&m, c, row);
+    }
+  }
+  return m;
+}
+
+// A perfect maze of 20 x 20 cells of 0.5 m (one-cell walls), recursive backtracker.
+OccupancyMap mazeGrid() {
+  OccupancyMap m = emptyGrid();
+  constexpr int kCells = 20;
+  constexpr int kSize = kN / kCells;  // 10 grid cells
+  for (int i = 0; i < kN; ++i) {
+    for (int k = 0; k < kN; k += kSize) {
+      set(&m, k, i);
+      set(&m, i, k);
+    }
+    set(&m, kN - 1, i);
+    set(&m, i, kN - 1);
+  }
+  std::mt19937 rng(1);
+  std::vector<char> seen(kCells * kCells, 0);
+  std::vector<std::pair<int, int>> stack{{0, 0}};
+  seen[0] = 1;
+  while (!stack.empty()) {
+    const auto [cx, cy] = stack.back();
+    std::vector<std::pair<int, int>> next;
+    const int d[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (const auto& v : d) {
+      const int nx = cx + v[0];
+      const int ny = cy + v[1];
+      if (nx >= 0 && ny >= 0 && nx < kCells && ny < kCells && !seen[ny * kCells + nx]) {
+        next.push_back({nx, ny});
+      }
+    }
+    if (next.empty()) {
+      stack.pop_back();
+      continue;
+    }
+    const auto [nx, ny] = next[std::uniform_int_distribution<int>(0, next.size() - 1)(rng)];
+    seen[ny * kCells + nx] = 1;
+    // Knock down the wall between (cx, cy) and (nx, ny).
+    if (nx != cx) {
+      const int wall_col = std::max(cx, nx) * kSize;
+      for (int r = cy * kSize + 1; r < (cy + 1) * kSize; ++r) {
+        m.cells[r * kN + wall_col] = mbot::mapping::kFreeCell;
+      }
+    } else {
+      const int wall_row = std::max(cy, ny) * kSize;
+      for (int c = cx * kSize + 1; c < (cx + 1) * kSize; ++c) {
+        m.cells[wall_row * kN + c] = mbot::mapping::kFreeCell;
+      }
+    }
+    stack.push_back({nx, ny});
+  }
+  return m;
+}
+
+OccupancyMap makeGrid(int which) {
+  switch (which) {
+    case 0:
+      return emptyGrid();
+    case 1:
+      return randomGrid();
+    case 2:
+      return narrowGrid();
+    default:
+      return mazeGrid();
+  }
+}
+const char* kNames[] = {"empty", "random", "narrow", "maze"};
+
+void BM_PlanGrid(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0));
+  const OccupancyMap m = makeGrid(which);
+  const ObstacleDistanceGrid grid(m, mbot::planning::ObstacleDistanceOptions());
+  AStarPlanner planner{AStarOptions()};
+  planner.setGrid(grid);
+  const Cell start{5, 5};
+  const Cell goal{kN - 6, kN - 6};
+  PlanResult r = planner.plan(start, goal);
+  if (!r.ok()) {
+    state.SkipWithError(r.message.c_str());
+    return;
+  }
+  for (auto _ : state) {
+    r = planner.plan(start, goal);
+    benchmark::DoNotOptimize(r.cost);
+  }
+  state.SetLabel(kNames[which]);
+  state.counters["expanded"] = r.nodes_expanded;
+  state.counters["path_m"] = r.length_m;
+  mbot::planning::PathSimplifierOptions so;
+  state.counters["waypoints"] = mbot::planning::simplifyPath(r.cells, grid, so).size();
+}
+BENCHMARK(BM_PlanGrid)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
+void BM_DistanceGrid(benchmark::State& state) {
+  const OccupancyMap m = mazeGrid();
+  ObstacleDistanceGrid grid;
+  for (auto _ : state) {
+    grid.setMap(m);
+    benchmark::DoNotOptimize(grid.distancesM().data());
+  }
+}
+BENCHMARK(BM_DistanceGrid)->Unit(benchmark::kMicrosecond);
+
+// Moving AI maze512-4-0, pure-grid mode: scenario `range(0)` of the .scen file.
+bool loadMovingAi(OccupancyMap* map, std::vector<std::pair<Cell, Cell>>* scen) {
+  std::string path = __FILE__;
+  for (int up = 0; up < 4; ++up) path = path.substr(0, path.find_last_of('/'));
+  const std::string file = path + "/../shared/datasets/movingai/mazes/maze512-4-0.map";
+  std::ifstream in(file);
+  if (!in) return false;
+  std::string word;
+  int w = 0;
+  int h = 0;
+  while (in >> word && word != "map") {
+    if (word == "height") in >> h;
+    if (word == "width") in >> w;
+  }
+  map->width = w;
+  map->height = h;
+  map->resolution_m = 1.0;
+  map->cells.assign(static_cast<size_t>(w) * h, mbot::mapping::kOccupiedCell);
+  std::string line;
+  std::getline(in, line);
+  for (int y = 0; y < h && std::getline(in, line); ++y) {
+    for (int x = 0; x < w && x < static_cast<int>(line.size()); ++x) {
+      const char c = line[x];
+      if (c == '.' || c == 'G' || c == 'S') map->cells[y * w + x] = mbot::mapping::kFreeCell;
+    }
+  }
+  std::ifstream sin(file + ".scen");
+  std::getline(sin, line);
+  while (std::getline(sin, line)) {
+    std::istringstream ss(line);
+    std::string name;
+    int b = 0;
+    int mw = 0;
+    int mh = 0;
+    Cell s;
+    Cell g;
+    if (ss >> b >> name >> mw >> mh >> s.col >> s.row >> g.col >> g.row) scen->push_back({s, g});
+  }
+  return !scen->empty();
+}
+
+void BM_MovingAiMaze(benchmark::State& state) {
+  OccupancyMap m;
+  std::vector<std::pair<Cell, Cell>> scen;
+  if (!loadMovingAi(&m, &scen)) {
+    state.SkipWithError("../shared/datasets/movingai/mazes/maze512-4-0.map not found");
+    return;
+  }
+  mbot::planning::ObstacleDistanceOptions dopt;
+  dopt.max_distance_m = 1.0;
+  const ObstacleDistanceGrid grid(m, dopt);
+  AStarPlanner planner(AStarOptions::pureGrid());
+  planner.setGrid(grid);
+  // range(0) = fraction of the file in per mille (scenarios are sorted by length).
+  const size_t i = std::min(scen.size() - 1, scen.size() * state.range(0) / 1000);
+  PlanResult r;
+  for (auto _ : state) {
+    r = planner.plan(scen[i].first, scen[i].second);
+    benchmark::DoNotOptimize(r.cost);
+  }
+  state.counters["scenario"] = i;
+  state.counters["expanded"] = r.nodes_expanded;
+  state.counters["cost"] = r.cost;
+}
+BENCHMARK(BM_MovingAiMaze)->Arg(100)->Arg(500)->Arg(999)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
