@@ -232,7 +232,7 @@ void BM_MovingAiMaze(benchmark::State& state) {
   }
   state.counters["scenario"] = i;
   state.counters["expanded"] = r.nodes_expanded;
-  state.counters["cost"] = r.cost;
+  state.SetLabel(std::string(mbot::planning::toString(r.status)) + " cost " + std::to_string(r.cost));
 }
 BENCHMARK(BM_MovingAiMaze)->Arg(100)->Arg(500)->Arg(999)->Unit(benchmark::kMillisecond);
 

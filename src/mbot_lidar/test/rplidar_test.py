@@ -222,12 +222,14 @@ class RplidarTest(unittest.TestCase):
         self.assertGreater(rate, 6.3, 'scan rate %.2f Hz' % rate)
         self.assertLess(rate, 7.7, 'scan rate %.2f Hz' % rate)
         starts = self.lidar.starts()
+        # The fake paces its samples with sleep(); on a loaded 2-core machine one revolution can
+        # arrive a few tens of ms late (CI measured 0.166 s once), hence the tolerances.
         for recv, msg in got:
-            self.assertAlmostEqual(msg.scan_time, 1.0 / 7.0, delta=0.01)
+            self.assertAlmostEqual(msg.scan_time, 1.0 / 7.0, delta=0.035)
             stamp = msg.header.stamp.to_sec()
             # The stamp is the time of ray 0 (the start sample at the 0 mark), as the fake sent it.
             nearest = min(starts, key=lambda s: abs(s - stamp))
-            self.assertLess(abs(nearest - stamp), 0.015, 'stamp %.4f vs sent %.4f' % (stamp,
+            self.assertLess(abs(nearest - stamp), 0.03, 'stamp %.4f vs sent %.4f' % (stamp,
                                                                                       nearest))
             # Published once the next start sample is in: one scan_time after the stamp.
             delay = recv - (stamp + msg.scan_time)

@@ -1,0 +1,75 @@
+// Frontier detection time per map update on a 400 x 400 map (20 m x 20 m at 0.05 m): a maze of
+// 2 m rooms with 0.6 m doors, of which the part within 7 m of the robot has been explored.
+//
+//   frontier_bench --benchmark_min_time=0.5
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
+
+#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/navigation/frontiers.h"
+
+namespace {
+
+using mbot::mapping::OccupancyMap;
+
+constexpr int kSize = 400;
+constexpr double kRes = 0.05;
+constexpr double kRobotX = 9.0;
+constexpr double kRobotY = 9.0;
+
+OccupancyMap partiallyExploredMaze(double explored_radius_m) {
+  OccupancyMap m;
+  m.width = m.height = kSize;
+  m.resolution_m = kRes;
+  m.cells.assign(kSize * kSize, mbot::mapping::kUnknownCell);
+  const int room = 40;  // cells per 2 m room
+  const int door = 12;  // 0.6 m doors in the middle of each wall
+  for (int row = 0; row < kSize; ++row) {
+    for (int col = 0; col < kSize; ++col) {
+      const int rc = col % room;
+      const int rr = row % room;
+      const bool door_col = std::abs(rr - room / 2) < door / 2;
+      const bool door_row = std::abs(rc - room / 2) < door / 2;
+      bool wall = (rc == 0 && !door_col) || (rr == 0 && !door_row);
+      if (col == 0 || row == 0 || col == kSize - 1 || row == kSize - 1) wall = true;
+      const double x = (col + 0.5) * kRes;
+      const double y = (row + 0.5) * kRes;
+      if (std::hypot(x - kRobotX, y - kRobotY) <= explored_radius_m) {
+        m.cells[row * kSize + col] = wall ? mbot::mapping::kOccupiedCell : mbot::mapping::kFreeCell;
+      }
+    }
+  }
+  return m;
+}
+
+void BM_FrontiersDefaultClearance(benchmark::State& state) {
+  const OccupancyMap map = partiallyExploredMaze(static_cast<double>(state.range(0)));
+  const mbot::navigation::FrontierDetector detector(mbot::navigation::FrontierOptions{});
+  size_t frontiers = 0;
+  int reachable = 0;
+  for (auto _ : state) {
+    const auto result = detector.find(map, kRobotX, kRobotY);
+    frontiers = result.frontiers.size();
+    reachable = result.reachable_cells;
+    benchmark::DoNotOptimize(result);
+  }
+  state.counters["frontiers"] = static_cast<double>(frontiers);
+  state.counters["reachable_cells"] = reachable;
+}
+BENCHMARK(BM_FrontiersDefaultClearance)->Arg(3)->Arg(7)->Arg(12)->Unit(benchmark::kMillisecond);
+
+void BM_FrontiersPredicate(benchmark::State& state) {
+  const OccupancyMap map = partiallyExploredMaze(7.0);
+  const mbot::navigation::FrontierDetector detector(mbot::navigation::FrontierOptions{});
+  const auto navigable = [](int col, int row) { return (col % 40) > 3 && (row % 40) > 3; };
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(detector.find(map, kRobotX, kRobotY, navigable));
+  }
+}
+BENCHMARK(BM_FrontiersPredicate)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
