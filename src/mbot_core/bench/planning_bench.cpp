@@ -150,7 +150,7 @@ void BM_PlanGrid(benchmark::State& state) {
   }
   for (auto _ : state) {
     r = planner.plan(start, goal);
-    benchmark::DoNotOptimize(r.cost);
+    benchmark::DoNotOptimize(r.cells.data());
   }
   state.SetLabel(kNames[which]);
   state.counters["expanded"] = r.nodes_expanded;
@@ -228,11 +228,11 @@ void BM_MovingAiMaze(benchmark::State& state) {
   PlanResult r;
   for (auto _ : state) {
     r = planner.plan(scen[i].first, scen[i].second);
-    benchmark::DoNotOptimize(r.cost);
+    benchmark::DoNotOptimize(r.cells.data());
   }
   state.counters["scenario"] = i;
   state.counters["expanded"] = r.nodes_expanded;
-  state.SetLabel(std::string(mbot::planning::toString(r.status)) + " cost " + std::to_string(r.cost));
+  state.counters["cost"] = r.cost;
 }
 BENCHMARK(BM_MovingAiMaze)->Arg(100)->Arg(500)->Arg(999)->Unit(benchmark::kMillisecond);
 
