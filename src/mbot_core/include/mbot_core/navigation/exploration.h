@@ -1,0 +1,193 @@
+// Frontier exploration decision logic (seed report section II-C, Algorithm 4 and the "nearest
+// frontier first" strategy), with no ROS in it: a ROS node (frontier_explorer) feeds it maps,
+// poses, goal feedback and its clock, and sends the goals it returns to the planner/controller.
+//
+// State machine:
+//   kWaitingForMap --(first valid map + finite pose)--> kExploring
+//   kExploring: each update detects frontiers from the robot (FrontierDetector). The current goal
+//     is kept until one of:
+//       - feedback kReached: the goal is "visited" and added to the blacklist (so a frontier that
+//         is still there after standing at its target, i.e. one the sensor cannot resolve from
+//         there, is not chosen again and again);
+//       - feedback kFailed, or goal_timeout_s elapsed since it was given: blacklisted;
+//       - its frontier vanished: no cell of any detected frontier lies within
+//         target_radius_m + blacklist_radius_m of the goal (not blacklisted). A frontier that
+//         merely shrinks or moves a little keeps the goal, so the explorer does not switch goals
+//         on every map update (no thrashing), even when a nearer frontier appears meanwhile.
+//     Without a goal, the frontiers with a target that is not within blacklist_radius_m of a
+//     blacklisted point are tried nearest centroid first, at most max_plan_attempts per update:
+//     plan() to the target; the first that plans becomes the goal (new_goal). A target whose
+//     plan fails is blacklisted (unless the failure is marked transient: then the round ends and
+//     is retried on the next update, nothing blacklisted). If every candidate failed, or there
+//     was none, exploration is over:
+//       return_home: plan() home; ok -> kReturningHome with new_goal = home (with its heading);
+//                    non-transient failure -> kFailed (stop); transient -> retried next update.
+//       else:        kDone (stop).
+//   kReturningHome: kReached -> kDone (stop). kFailed feedback -> home is planned again (up to
+//     max_plan_attempts home goals in all), plan failure -> kFailed. Timeout -> kFailed.
+//     If resume_on_new_frontier and a (non-blacklisted) frontier appeared meanwhile (the robot
+//     saw new space on its way), exploration resumes with it.
+//   kDone, kFailed: final until reset(); update() only reports the state.
+//
+// Inputs are never trusted at update time: a non-finite pose or time, or an inconsistent map,
+// yields a step with a message and the state unchanged (nothing is thrown).
+//
+// Frames and units: map frame (the OccupancyMap's world frame), metres, radians; now_s is the
+// caller's clock in seconds (sim time in simulation), only differences are used.
+//
+// Feedback contract: `feedback` describes the goal this explorer returned last with
+// new_goal = true. After receiving new_goal the caller must stop reporting the previous goal's
+// kReached/kFailed (report kActive, or kNone until the new goal is accepted).
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mbot_core/geometry/pose2d.h"
+#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/navigation/frontiers.h"
+
+namespace mbot::navigation {
+
+struct ExplorerOptions {
+  FrontierOptions frontier;          // passed to FrontierDetector
+  double blacklist_radius_m = 0.25;  // a frontier whose target lies within this of a blacklisted
+                                     // goal is skipped (>= 0)
+  int max_plan_attempts = 10;  // frontiers tried (nearest centroid first) per decision before
+                               // giving up this round (>= 1)
+  double goal_timeout_s = 60.0;  // a goal not reached within this is blacklisted (> 0)
+  bool return_home = true;       // when no frontier is left: drive to the home pose, then done
+  double home_tolerance_m = 0.05;  // informational: robot distance to home reported when done
+                                   // (>= 0); a larger final distance is mentioned in the message
+  // While returning home, resume exploring when a new frontier (not blacklisted) appears.
+  bool resume_on_new_frontier = true;
+
+  // "" when valid, else one "<prefix><field>: reason" line per bad field.
+  std::string validate(const std::string& prefix = "") const;
+};
+
+enum class ExplorerState { kWaitingForMap, kExploring, kReturningHome, kDone, kFailed };
+// "waiting_for_map", "exploring", "returning_home", "done", "failed".
+const char* toString(ExplorerState state);
+
+// What the caller knows about the goal it was last given.
+enum class GoalFeedback { kNone, kActive, kReached, kFailed };
+const char* toString(GoalFeedback feedback);  // "none", "active", "reached", "failed"
+
+struct PlanCheck {
+  bool ok = false;
+  double length_m = 0.0;
+  std::string message;
+  // Set on a failure that is not the target's fault (start cell blocked, planner service
+  // unavailable...): the target is not blacklisted and the decision is retried next update.
+  bool transient = false;
+};
+
+// Plans from the robot to a point (map frame); the node implements it with the planner node's
+// service. May be called several times per update (at most max_plan_attempts + 1).
+using PlanFunction = std::function<PlanCheck(double x_m, double y_m)>;
+
+struct ExplorerStep {
+  ExplorerState state = ExplorerState::kWaitingForMap;
+  bool new_goal = false;  // caller must send `goal` to the planner/controller
+  bool stop = false;      // caller must cancel the current goal (e.g. done/failed, goal dropped)
+  // The current goal (valid when has_goal; new_goal says whether it changed this step).
+  bool has_goal = false;
+  double goal_x_m = 0.0;
+  double goal_y_m = 0.0;
+  std::optional<double> goal_yaw_rad;  // home goal carries the home heading
+  double goal_plan_length_m = 0.0;     // PlanCheck::length_m of the current goal
+  std::string message;  // human-readable reason for what happened this step (log/status)
+  FrontierResult frontiers;  // last detection (for rviz markers); empty when none ran
+  int blacklisted = 0;       // size of the blacklist (failed, timed-out and reached goals)
+  int plan_attempts = 0;     // plan() calls made in this step
+  double home_distance_m = 0.0;  // robot -> home (0 before a home is known)
+};
+
+struct BlacklistedGoal {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  std::string reason;  // "plan failed: ...", "goal failed", "timed out", "reached"
+};
+
+class FrontierExplorer {
+ public:
+  // Throws std::invalid_argument(options.validate()) when the options are invalid.
+  explicit FrontierExplorer(const ExplorerOptions& options);
+
+  // Default: the first finite pose passed to update().
+  void setHome(const geometry::Pose2D& home);
+
+  // Call on every map update and periodically (e.g. 2 Hz). now_s = caller's clock (sim time).
+  // `navigable` is passed to FrontierDetector (use the planner's clearance rule so that targets
+  // are plannable); empty = FrontierOptions::default_clearance_m.
+  ExplorerStep update(const mapping::OccupancyMap& map, const geometry::Pose2D& robot,
+                      GoalFeedback feedback, double now_s, const PlanFunction& plan,
+                      const NavigablePredicate& navigable = {});
+
+  ExplorerState state() const { return state_; }
+  // Back to waiting for map, blacklist and current goal cleared (the home set by setHome() is
+  // kept; a default home is taken again from the next update()).
+  void reset();
+
+  const ExplorerOptions& options() const { return options_; }
+  const std::vector<BlacklistedGoal>& blacklist() const { return blacklist_; }
+  bool hasHome() const { return home_.has_value(); }
+
+ private:
+  struct Goal {
+    double x_m = 0.0;
+    double y_m = 0.0;
+    double start_s = 0.0;
+    double plan_length_m = 0.0;
+    bool home = false;
+  };
+
+  // A frontier goal candidate: the detector's target, or the fallback near the frontier's middle.
+  struct Candidate {
+    double x_m = 0.0;
+    double y_m = 0.0;
+    const Frontier* frontier = nullptr;
+    bool middle = false;
+  };
+
+  bool isBlacklisted(double x_m, double y_m) const;
+  // Not blacklisted and not where the robot already is.
+  bool usable(double x_m, double y_m, const mapping::OccupancyMap& map,
+              const geometry::Pose2D& robot) const;
+  // Goal candidates in trial order (frontiers nearest centroid first, one candidate each).
+  std::vector<Candidate> candidates(const mapping::OccupancyMap& map,
+                                    const geometry::Pose2D& robot,
+                                    const NavigablePredicate& navigable,
+                                    const FrontierResult& result) const;
+  void addToBlacklist(const Goal& goal, const std::string& reason);
+  // Whether the goal still lies near some frontier cell (see the header comment).
+  bool goalServesFrontier(const mapping::OccupancyMap& map, const FrontierResult& result) const;
+  // Tries the candidate frontiers; sets a goal and fills step on success. Returns true when a
+  // goal was set or the round must be retried later, false when no candidate is left.
+  bool chooseFrontier(const mapping::OccupancyMap& map, const geometry::Pose2D& robot,
+                      const NavigablePredicate& navigable, const FrontierResult& result,
+                      double now_s, const PlanFunction& plan, ExplorerStep* step);
+  // No frontier left: home (kReturningHome) or kDone; kFailed when home cannot be planned.
+  void finishExploring(double now_s, const PlanFunction& plan, ExplorerStep* step);
+  void stepExploring(const mapping::OccupancyMap& map, const geometry::Pose2D& robot,
+                     GoalFeedback feedback, double now_s, const PlanFunction& plan,
+                     const NavigablePredicate& navigable, ExplorerStep* step);
+  void stepReturningHome(const mapping::OccupancyMap& map, const geometry::Pose2D& robot,
+                         GoalFeedback feedback, double now_s, const PlanFunction& plan,
+                         const NavigablePredicate& navigable, ExplorerStep* step);
+  void fillGoal(ExplorerStep* step) const;
+
+  const ExplorerOptions options_;
+  const FrontierDetector detector_;
+  ExplorerState state_ = ExplorerState::kWaitingForMap;
+  std::optional<geometry::Pose2D> home_;
+  bool home_explicit_ = false;
+  std::optional<Goal> goal_;
+  int home_goals_ = 0;  // home goals given since exploration last finished
+  std::vector<BlacklistedGoal> blacklist_;
+};
+
+}  // namespace mbot::navigation

@@ -1,0 +1,464 @@
+#include "mbot_core/navigation/exploration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace mbot::navigation {
+namespace {
+
+ExplorerOptions validated(const ExplorerOptions& options) {
+  const std::string error = options.validate("");
+  if (!error.empty()) throw std::invalid_argument(error);
+  return options;
+}
+
+std::string mapProblem(const mapping::OccupancyMap& map) {
+  std::ostringstream out;
+  if (map.width <= 0 || map.height <= 0) {
+    out << "map size " << map.width << "x" << map.height << " is empty";
+  } else if (map.cells.size() != static_cast<size_t>(map.width) * static_cast<size_t>(map.height)) {
+    out << "map is " << map.width << "x" << map.height << " but has " << map.cells.size()
+        << " cells";
+  } else if (!(std::isfinite(map.resolution_m) && map.resolution_m > 0.0)) {
+    out << "map resolution " << map.resolution_m << " is not > 0";
+  } else if (!std::isfinite(map.origin_x_m) || !std::isfinite(map.origin_y_m) ||
+             !std::isfinite(map.origin_yaw_rad)) {
+    out << "map origin is not finite";
+  }
+  return out.str();
+}
+
+std::string point(double x, double y) {
+  std::ostringstream out;
+  out.precision(3);
+  out << std::fixed << "(" << x << ", " << y << ")";
+  return out.str();
+}
+
+}  // namespace
+
+std::string ExplorerOptions::validate(const std::string& prefix) const {
+  std::ostringstream out;
+  out << frontier.validate(prefix + "frontier.");
+  if (!(std::isfinite(blacklist_radius_m) && blacklist_radius_m >= 0.0)) {
+    out << prefix << "blacklist_radius_m: must be >= 0, got " << blacklist_radius_m << "\n";
+  }
+  if (max_plan_attempts < 1) {
+    out << prefix << "max_plan_attempts: must be >= 1, got " << max_plan_attempts << "\n";
+  }
+  if (!(std::isfinite(goal_timeout_s) && goal_timeout_s > 0.0)) {
+    out << prefix << "goal_timeout_s: must be > 0, got " << goal_timeout_s << "\n";
+  }
+  if (!(std::isfinite(home_tolerance_m) && home_tolerance_m >= 0.0)) {
+    out << prefix << "home_tolerance_m: must be >= 0, got " << home_tolerance_m << "\n";
+  }
+  return out.str();
+}
+
+const char* toString(ExplorerState state) {
+  switch (state) {
+    case ExplorerState::kWaitingForMap:
+      return "waiting_for_map";
+    case ExplorerState::kExploring:
+      return "exploring";
+    case ExplorerState::kReturningHome:
+      return "returning_home";
+    case ExplorerState::kDone:
+      return "done";
+    case ExplorerState::kFailed:
+      return "failed";
+  }
+  return "unknown";
+}
+
+const char* toString(GoalFeedback feedback) {
+  switch (feedback) {
+    case GoalFeedback::kNone:
+      return "none";
+    case GoalFeedback::kActive:
+      return "active";
+    case GoalFeedback::kReached:
+      return "reached";
+    case GoalFeedback::kFailed:
+      return "failed";
+  }
+  return "unknown";
+}
+
+FrontierExplorer::FrontierExplorer(const ExplorerOptions& options)
+    : options_(validated(options)), detector_(options_.frontier) {}
+
+void FrontierExplorer::setHome(const geometry::Pose2D& home) {
+  home_ = home;
+  home_explicit_ = true;
+}
+
+void FrontierExplorer::reset() {
+  state_ = ExplorerState::kWaitingForMap;
+  goal_.reset();
+  home_goals_ = 0;
+  blacklist_.clear();
+  if (!home_explicit_) home_.reset();
+}
+
+bool FrontierExplorer::isBlacklisted(double x_m, double y_m) const {
+  const double r = options_.blacklist_radius_m;
+  return std::any_of(blacklist_.begin(), blacklist_.end(), [&](const BlacklistedGoal& b) {
+    return std::hypot(b.x_m - x_m, b.y_m - y_m) <= r;
+  });
+}
+
+void FrontierExplorer::addToBlacklist(const Goal& goal, const std::string& reason) {
+  blacklist_.push_back(BlacklistedGoal{goal.x_m, goal.y_m, reason});
+}
+
+bool FrontierExplorer::goalServesFrontier(const mapping::OccupancyMap& map,
+                                          const FrontierResult& result) const {
+  // Compare squared distances in metres; frontiers are few and small, a scan is cheap.
+  const double r = options_.frontier.target_radius_m + options_.blacklist_radius_m;
+  const double r_sq = r * r;
+  for (const Frontier& f : result.frontiers) {
+    for (const GridCell& c : f.cells) {
+      const WorldPoint p = cellCenter(map, c);
+      const double dx = p.x - goal_->x_m;
+      const double dy = p.y - goal_->y_m;
+      if (dx * dx + dy * dy <= r_sq) return true;
+    }
+  }
+  return false;
+}
+
+void FrontierExplorer::fillGoal(ExplorerStep* step) const {
+  step->has_goal = goal_.has_value();
+  step->goal_x_m = 0.0;
+  step->goal_y_m = 0.0;
+  step->goal_plan_length_m = 0.0;
+  step->goal_yaw_rad.reset();
+  if (!goal_) return;
+  step->goal_x_m = goal_->x_m;
+  step->goal_y_m = goal_->y_m;
+  step->goal_plan_length_m = goal_->plan_length_m;
+  if (goal_->home && home_) step->goal_yaw_rad = home_->theta;
+}
+
+bool FrontierExplorer::usable(double x_m, double y_m, const mapping::OccupancyMap& map,
+                              const geometry::Pose2D& robot) const {
+  // A target in the robot's own cell (or next to it) is where the robot already stands and has
+  // scanned from: driving there would reveal nothing (the detector's target follows the robot
+  // whenever it is within target_radius_m of a frontier).
+  if (std::hypot(x_m - robot.x, y_m - robot.y) <= 1.5 * map.resolution_m) return false;
+  return !isBlacklisted(x_m, y_m);
+}
+
+std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
+    const mapping::OccupancyMap& map, const geometry::Pose2D& robot,
+    const NavigablePredicate& navigable, const FrontierResult& result) const {
+  const int max_free = options_.frontier.max_free_value;
+  auto isFree = [&](int col, int row) {
+    const int v = map.at(col, row);
+    return v >= 0 && v <= max_free;
+  };
+  // FrontierDetector's default rule when no predicate is given.
+  const double res = map.resolution_m;
+  const int clearance_cells = static_cast<int>(std::ceil(options_.frontier.default_clearance_m / res));
+  const double clearance_sq = std::pow(options_.frontier.default_clearance_m / res, 2);
+  auto isNavigable = [&](int col, int row) {
+    if (!isFree(col, row)) return false;
+    if (navigable) return navigable(col, row);
+    for (int dr = -clearance_cells; dr <= clearance_cells; ++dr) {
+      for (int dc = -clearance_cells; dc <= clearance_cells; ++dc) {
+        if (dc * dc + dr * dr > clearance_sq + 1e-9) continue;
+        if (!map.inBounds(col + dc, row + dr) || !isFree(col + dc, row + dr)) return false;
+      }
+    }
+    return true;
+  };
+
+  std::vector<Candidate> out;
+  const int tr = static_cast<int>(std::ceil(options_.frontier.target_radius_m / res));
+  const double tr_sq = std::pow(options_.frontier.target_radius_m / res, 2);
+  for (const Frontier& f : result.frontiers) {
+    if (!f.has_target) continue;
+    if (usable(f.target.x, f.target.y, map, robot)) {
+      out.push_back(Candidate{f.target.x, f.target.y, &f, false});
+      continue;
+    }
+    // Fallback: the navigable cell nearest the frontier's middle (its cell nearest the
+    // centroid). The detector's target is the one nearest the robot and may lie where the
+    // frontier cannot be seen from (e.g. on the near side of a wall's end).
+    if (f.cells.empty()) continue;
+    GridCell mid = f.cells.front();
+    double best_mid = std::numeric_limits<double>::infinity();
+    for (const GridCell& c : f.cells) {
+      const WorldPoint p = cellCenter(map, c);
+      const double d = std::hypot(p.x - f.centroid.x, p.y - f.centroid.y);
+      if (d < best_mid) {
+        best_mid = d;
+        mid = c;
+      }
+    }
+    double best = std::numeric_limits<double>::infinity();
+    WorldPoint target{};
+    for (int dr = -tr; dr <= tr; ++dr) {
+      for (int dc = -tr; dc <= tr; ++dc) {
+        const double d_sq = dc * dc + dr * dr;
+        if (d_sq > tr_sq + 1e-9 || d_sq >= best) continue;
+        const int col = mid.col + dc;
+        const int row = mid.row + dr;
+        if (!map.inBounds(col, row) || !isNavigable(col, row)) continue;
+        const WorldPoint p = cellCenter(map, GridCell{col, row});
+        if (!usable(p.x, p.y, map, robot)) continue;
+        best = d_sq;
+        target = p;
+      }
+    }
+    if (std::isfinite(best)) out.push_back(Candidate{target.x, target.y, &f, true});
+  }
+  return out;
+}
+
+bool FrontierExplorer::chooseFrontier(const mapping::OccupancyMap& map,
+                                      const geometry::Pose2D& robot,
+                                      const NavigablePredicate& navigable,
+                                      const FrontierResult& result, double now_s,
+                                      const PlanFunction& plan, ExplorerStep* step) {
+  step->message.clear();
+  int tried = 0;
+  std::ostringstream failures;
+  while (true) {
+    // Recomputed after every failure: a blacklisted target may uncover its frontier's fallback.
+    const std::vector<Candidate> todo = candidates(map, robot, navigable, result);
+    if (todo.empty()) break;
+    if (tried >= options_.max_plan_attempts) {
+      std::ostringstream msg;
+      msg << "no frontier planned this round (" << tried << " tried and blacklisted: "
+          << failures.str() << ")";
+      step->message = msg.str();
+      return true;
+    }
+    const Candidate& c = todo.front();
+    ++tried;
+    ++step->plan_attempts;
+    const PlanCheck check =
+        plan ? plan(c.x_m, c.y_m) : PlanCheck{false, 0.0, "no plan function", true};
+    if (check.ok) {
+      goal_ = Goal{c.x_m, c.y_m, now_s, check.length_m, false};
+      step->new_goal = true;
+      std::ostringstream msg;
+      msg << "new frontier goal " << point(c.x_m, c.y_m) << (c.middle ? " (middle of frontier of " : " (frontier of ")
+          << c.frontier->length_m << " m, centroid "
+          << c.frontier->centroid_distance_m << " m away, plan " << check.length_m << " m)";
+      if (tried > 1) msg << " after " << tried - 1 << " unplannable: " << failures.str();
+      step->message = msg.str();
+      return true;
+    }
+    if (check.transient) {
+      step->message = "plan to frontier target " + point(c.x_m, c.y_m) +
+                      " failed (transient, retried next update): " + check.message;
+      return true;
+    }
+    blacklist_.push_back(BlacklistedGoal{c.x_m, c.y_m, "plan failed: " + check.message});
+    failures << (tried > 1 ? "; " : "") << point(c.x_m, c.y_m) << " " << check.message;
+  }
+  if (tried > 0) {
+    step->message = "all " + std::to_string(tried) +
+                    " remaining frontier targets failed to plan: " + failures.str() + "; ";
+  }
+  return false;
+}
+
+void FrontierExplorer::finishExploring(double now_s, const PlanFunction& plan,
+                                       ExplorerStep* step) {
+  const std::string prefix = step->message;
+  if (!options_.return_home || !home_) {
+    state_ = ExplorerState::kDone;
+    goal_.reset();
+    step->stop = true;
+    step->message = prefix + "no frontier left: exploration done" +
+                    (options_.return_home ? " (no home pose known)" : "");
+    return;
+  }
+  ++step->plan_attempts;
+  const PlanCheck check =
+      plan ? plan(home_->x, home_->y) : PlanCheck{false, 0.0, "no plan function", true};
+  if (check.ok) {
+    state_ = ExplorerState::kReturningHome;
+    goal_ = Goal{home_->x, home_->y, now_s, check.length_m, true};
+    ++home_goals_;
+    step->new_goal = true;
+    std::ostringstream msg;
+    msg << prefix << "no frontier left: returning home " << point(home_->x, home_->y)
+        << " (plan " << check.length_m << " m)";
+    step->message = msg.str();
+    return;
+  }
+  if (check.transient) {
+    if (goal_) step->stop = true;
+    goal_.reset();
+    step->message = prefix + "no frontier left, plan home failed (transient, retried): " +
+                    check.message;
+    return;
+  }
+  state_ = ExplorerState::kFailed;
+  goal_.reset();
+  step->stop = true;
+  step->message = prefix + "no frontier left and home " + point(home_->x, home_->y) +
+                  " cannot be planned: " + check.message;
+}
+
+void FrontierExplorer::stepExploring(const mapping::OccupancyMap& map,
+                                     const geometry::Pose2D& robot, GoalFeedback feedback,
+                                     double now_s, const PlanFunction& plan,
+                                     const NavigablePredicate& navigable, ExplorerStep* step) {
+  step->frontiers = detector_.find(map, robot.x, robot.y, navigable);
+  if (step->frontiers.status != FrontierStatus::kOk) {
+    step->message = std::string("frontier detection failed (") +
+                    toString(step->frontiers.status) + "): " + step->frontiers.message;
+    return;  // keep the current goal, if any
+  }
+
+  std::string why;
+  bool dropped = false;
+  if (goal_ && now_s < goal_->start_s) goal_->start_s = now_s;  // the clock jumped back
+  if (goal_) {
+    const std::string at = point(goal_->x_m, goal_->y_m);
+    if (feedback == GoalFeedback::kReached) {
+      addToBlacklist(*goal_, "reached");
+      why = "goal " + at + " reached; ";
+      dropped = true;
+    } else if (feedback == GoalFeedback::kFailed) {
+      addToBlacklist(*goal_, "goal failed");
+      why = "goal " + at + " failed, blacklisted; ";
+      dropped = true;
+    } else if (now_s - goal_->start_s > options_.goal_timeout_s) {
+      addToBlacklist(*goal_, "timed out");
+      std::ostringstream msg;
+      msg << "goal " << at << " not reached within " << options_.goal_timeout_s
+          << " s, blacklisted; ";
+      why = msg.str();
+      dropped = true;
+    } else if (!goalServesFrontier(map, step->frontiers)) {
+      why = "frontier at goal " + at + " explored; ";
+      dropped = true;
+    } else {
+      step->message = "driving to frontier goal " + at;
+      return;
+    }
+    goal_.reset();
+  }
+
+  if (!chooseFrontier(map, robot, navigable, step->frontiers, now_s, plan, step)) {
+    finishExploring(now_s, plan, step);
+  }
+  if (dropped && !step->new_goal) step->stop = true;
+  step->message = why + step->message;
+}
+
+void FrontierExplorer::stepReturningHome(const mapping::OccupancyMap& map,
+                                         const geometry::Pose2D& robot, GoalFeedback feedback,
+                                         double now_s, const PlanFunction& plan,
+                                         const NavigablePredicate& navigable,
+                                         ExplorerStep* step) {
+  step->frontiers = detector_.find(map, robot.x, robot.y, navigable);
+  if (goal_ && now_s < goal_->start_s) goal_->start_s = now_s;  // the clock jumped back
+  if (feedback == GoalFeedback::kReached) {
+    state_ = ExplorerState::kDone;
+    goal_.reset();
+    step->stop = true;
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "home reached, exploration done; robot " << step->home_distance_m << " m from home";
+    if (step->home_distance_m > options_.home_tolerance_m) {
+      msg << " (more than home_tolerance_m " << options_.home_tolerance_m << ")";
+    }
+    step->message = msg.str();
+    return;
+  }
+  if (goal_ && now_s - goal_->start_s > options_.goal_timeout_s) {
+    state_ = ExplorerState::kFailed;
+    goal_.reset();
+    step->stop = true;
+    std::ostringstream msg;
+    msg << "home not reached within " << options_.goal_timeout_s << " s";
+    step->message = msg.str();
+    return;
+  }
+  if (options_.resume_on_new_frontier && step->frontiers.status == FrontierStatus::kOk) {
+    if (!candidates(map, robot, navigable, step->frontiers).empty()) {
+      const std::optional<Goal> home_goal = goal_;
+      goal_.reset();
+      chooseFrontier(map, robot, navigable, step->frontiers, now_s, plan, step);
+      if (step->new_goal) {
+        state_ = ExplorerState::kExploring;
+        home_goals_ = 0;
+        step->message = "new frontier seen while returning home: " + step->message;
+        return;
+      }
+      goal_ = home_goal;  // nothing planned: keep driving home
+    }
+  }
+  if (feedback == GoalFeedback::kFailed || !goal_) {
+    if (home_goals_ >= options_.max_plan_attempts) {
+      state_ = ExplorerState::kFailed;
+      goal_.reset();
+      step->stop = true;
+      step->message = "home goal failed " + std::to_string(home_goals_) + " times";
+      return;
+    }
+    const std::string prefix =
+        step->message.empty() ? std::string("home goal failed, replanning; ") : step->message;
+    step->message = prefix;
+    goal_.reset();
+    finishExploring(now_s, plan, step);
+    return;
+  }
+  if (step->message.empty()) step->message = "returning home";
+}
+
+ExplorerStep FrontierExplorer::update(const mapping::OccupancyMap& map,
+                                      const geometry::Pose2D& robot, GoalFeedback feedback,
+                                      double now_s, const PlanFunction& plan,
+                                      const NavigablePredicate& navigable) {
+  ExplorerStep step;
+  step.state = state_;
+  step.blacklisted = static_cast<int>(blacklist_.size());
+  fillGoal(&step);
+  if (state_ == ExplorerState::kDone || state_ == ExplorerState::kFailed) {
+    step.message = std::string("exploration ") + toString(state_);
+    return step;
+  }
+  if (!std::isfinite(robot.x) || !std::isfinite(robot.y) || !std::isfinite(robot.theta)) {
+    step.message = "robot pose " + point(robot.x, robot.y) + " is not finite: ignored";
+    return step;
+  }
+  if (!std::isfinite(now_s)) {
+    step.message = "time is not finite: ignored";
+    return step;
+  }
+  const std::string problem = mapProblem(map);
+  if (!problem.empty()) {
+    step.message = problem + ": ignored";
+    return step;
+  }
+  if (!home_) home_ = robot;
+  step.home_distance_m = std::hypot(robot.x - home_->x, robot.y - home_->y);
+
+  if (state_ == ExplorerState::kWaitingForMap) state_ = ExplorerState::kExploring;
+  if (state_ == ExplorerState::kExploring) {
+    stepExploring(map, robot, feedback, now_s, plan, navigable, &step);
+  } else {
+    stepReturningHome(map, robot, feedback, now_s, plan, navigable, &step);
+  }
+  step.state = state_;
+  step.blacklisted = static_cast<int>(blacklist_.size());
+  const bool new_goal = step.new_goal;
+  fillGoal(&step);
+  step.new_goal = new_goal;
+  if (step.new_goal) step.stop = false;
+  return step;
+}
+
+}  // namespace mbot::navigation

@@ -1,0 +1,691 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "mbot_core/mapping/log_odds_grid.h"
+#include "mbot_core/mapping/mapper.h"
+#include "mbot_core/navigation/exploration.h"
+#include "mbot_core/navigation/motion_controller.h"
+#include "mbot_core/planning/astar_planner.h"
+#include "mbot_core/planning/obstacle_distance_grid.h"
+#include "mbot_core/planning/path_simplifier.h"
+#include "mbot_core/sim/world.h"
+
+namespace mbot::navigation {
+namespace {
+
+using geometry::Pose2D;
+using mapping::OccupancyMap;
+
+// Rows written top (highest row) first: '.' free, '#' occupied, '?' unknown.
+OccupancyMap makeMap(const std::vector<std::string>& rows, double res = 0.1) {
+  OccupancyMap m;
+  m.height = static_cast<int>(rows.size());
+  m.width = static_cast<int>(rows[0].size());
+  m.resolution_m = res;
+  m.cells.assign(static_cast<size_t>(m.width) * m.height, mapping::kUnknownCell);
+  for (int i = 0; i < m.height; ++i) {
+    const int row = m.height - 1 - i;
+    for (int col = 0; col < m.width; ++col) {
+      const char ch = rows[i][col];
+      m.cells[static_cast<size_t>(row) * m.width + col] =
+          ch == '.' ? mapping::kFreeCell
+                    : (ch == '#' ? mapping::kOccupiedCell : mapping::kUnknownCell);
+    }
+  }
+  return m;
+}
+
+// A 3 m x 0.5 m corridor (0.1 m cells) open to unknown space at both ends: one frontier at
+// col 1 (x 0.15), one at col 28 (x 2.85). With the default 0.1 m clearance only the middle row
+// is navigable; the targets are the cells 0.5 m inside: (0.65, 0.25) and (2.35, 0.25).
+// `left` / `right` replace the end columns (e.g. "#" closes that end, "??" moves it inwards).
+OccupancyMap corridor(const std::string& left = "?", const std::string& right = "?") {
+  const int inner = 30 - static_cast<int>(left.size()) - static_cast<int>(right.size());
+  const std::string wall(30, '#');
+  const std::string mid = left + std::string(inner, '.') + right;
+  return makeMap({wall, mid, mid, mid, wall});
+}
+
+// A closed room (no unknown cell reachable).
+OccupancyMap closedRoom() {
+  const std::string wall(12, '#');
+  const std::string mid = "#" + std::string(10, '.') + "#";
+  return makeMap({wall, mid, mid, mid, mid, wall});
+}
+
+const Pose2D kRobot{0.85, 0.25, 0.3};  // col 8, middle row
+constexpr double kLeftX = 0.65;
+constexpr double kRightX = 2.35;
+// Fallback targets: the navigable cell nearest each frontier's middle cell.
+constexpr double kLeftMidX = 0.25;
+constexpr double kRightMidX = 2.75;
+constexpr double kTargetY = 0.25;
+
+// A fake planner: succeeds unless `fails(x, y)`, counts the calls.
+struct FakePlanner {
+  std::function<bool(double, double)> fails = [](double, double) { return false; };
+  bool transient = false;
+  int calls = 0;
+  std::vector<std::pair<double, double>> asked;
+  PlanFunction fn() {
+    return [this](double x, double y) {
+      ++calls;
+      asked.emplace_back(x, y);
+      PlanCheck c;
+      c.ok = !fails(x, y);
+      c.length_m = c.ok ? std::hypot(x - kRobot.x, y - kRobot.y) : 0.0;
+      c.message = c.ok ? "" : "unreachable";
+      c.transient = !c.ok && transient;
+      return c;
+    };
+  }
+};
+
+bool nearPoint(double x, double y, double ex, double ey) {
+  return std::hypot(x - ex, y - ey) < 1e-6;
+}
+
+TEST(NavigationExplorerOptions, ValidateNamesTheField) {
+  EXPECT_EQ(ExplorerOptions{}.validate(), "");
+  ExplorerOptions o;
+  o.blacklist_radius_m = -1.0;
+  EXPECT_NE(o.validate("ex.").find("ex.blacklist_radius_m"), std::string::npos);
+  o = ExplorerOptions{};
+  o.max_plan_attempts = 0;
+  EXPECT_NE(o.validate().find("max_plan_attempts"), std::string::npos);
+  o = ExplorerOptions{};
+  o.goal_timeout_s = 0.0;
+  EXPECT_NE(o.validate().find("goal_timeout_s"), std::string::npos);
+  o.goal_timeout_s = NAN;
+  EXPECT_NE(o.validate().find("goal_timeout_s"), std::string::npos);
+  o = ExplorerOptions{};
+  o.home_tolerance_m = -0.1;
+  EXPECT_NE(o.validate().find("home_tolerance_m"), std::string::npos);
+  o = ExplorerOptions{};
+  o.frontier.target_radius_m = 0.0;
+  EXPECT_NE(o.validate("ex.").find("ex.frontier.target_radius_m"), std::string::npos);
+  EXPECT_THROW(FrontierExplorer{o}, std::invalid_argument);
+  EXPECT_NO_THROW(FrontierExplorer{ExplorerOptions{}});
+}
+
+TEST(NavigationExplorer, StateNames) {
+  EXPECT_STREQ(toString(ExplorerState::kWaitingForMap), "waiting_for_map");
+  EXPECT_STREQ(toString(ExplorerState::kExploring), "exploring");
+  EXPECT_STREQ(toString(ExplorerState::kReturningHome), "returning_home");
+  EXPECT_STREQ(toString(ExplorerState::kDone), "done");
+  EXPECT_STREQ(toString(ExplorerState::kFailed), "failed");
+  EXPECT_STREQ(toString(GoalFeedback::kReached), "reached");
+}
+
+TEST(NavigationExplorer, PicksNearestFrontierAndKeepsItWhileItMovesALittle) {
+  FrontierExplorer ex{ExplorerOptions{}};
+  EXPECT_EQ(ex.state(), ExplorerState::kWaitingForMap);
+  FakePlanner planner;
+  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kExploring);
+  ASSERT_TRUE(s.new_goal) << s.message;
+  EXPECT_TRUE(s.has_goal);
+  EXPECT_FALSE(s.stop);
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY)) << s.goal_x_m;
+  EXPECT_FALSE(s.goal_yaw_rad.has_value());
+  EXPECT_EQ(s.plan_attempts, 1);
+  EXPECT_EQ(planner.calls, 1);
+  EXPECT_EQ(s.frontiers.frontiers.size(), 2u);
+  EXPECT_EQ(s.blacklisted, 0);
+
+  // Same map, goal active: nothing new, no planning.
+  s = ex.update(corridor(), kRobot, GoalFeedback::kActive, 0.5, planner.fn());
+  EXPECT_FALSE(s.new_goal);
+  EXPECT_FALSE(s.stop);
+  EXPECT_TRUE(s.has_goal);
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY));
+  EXPECT_EQ(planner.calls, 1);
+
+  // The robot moved closer and the frontier receded by a cell (now at x 0.25, its target moved
+  // to 0.75): the goal is kept, no replanning (no thrashing).
+  const Pose2D closer{0.75, 0.25, 0.0};
+  s = ex.update(corridor("??"), closer, GoalFeedback::kActive, 1.0, planner.fn());
+  EXPECT_FALSE(s.new_goal) << s.message;
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY));
+  EXPECT_EQ(planner.calls, 1);
+  EXPECT_EQ(s.state, ExplorerState::kExploring);
+}
+
+TEST(NavigationExplorer, VanishedFrontierSwitchesGoalWithoutBlacklisting) {
+  FrontierExplorer ex{ExplorerOptions{}};
+  FakePlanner planner;
+  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_TRUE(s.new_goal);
+  // The left end turns out to be a wall: that frontier is gone, the right one is chosen.
+  s = ex.update(corridor("#"), kRobot, GoalFeedback::kActive, 0.5, planner.fn());
+  ASSERT_TRUE(s.new_goal) << s.message;
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kRightX, kTargetY)) << s.goal_x_m;
+  EXPECT_EQ(s.blacklisted, 0);
+  EXPECT_NE(s.message.find("explored"), std::string::npos) << s.message;
+}
+
+TEST(NavigationExplorer, UnplannableFrontierIsBlacklistedAndTheNextOneTried) {
+  FrontierExplorer ex{ExplorerOptions{}};
+  FakePlanner planner;
+  planner.fails = [](double x, double) { return x < 0.7; };
+  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_TRUE(s.new_goal) << s.message;
+  // Left target fails, then the left frontier's fallback (its middle), then the right one plans.
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kRightX, kTargetY));
+  EXPECT_EQ(s.plan_attempts, 3);
+  EXPECT_EQ(s.blacklisted, 2);
+  ASSERT_EQ(ex.blacklist().size(), 2u);
+  EXPECT_TRUE(nearPoint(ex.blacklist()[0].x_m, ex.blacklist()[0].y_m, kLeftX, kTargetY));
+  EXPECT_TRUE(nearPoint(ex.blacklist()[1].x_m, ex.blacklist()[1].y_m, kLeftMidX, kTargetY));
+  EXPECT_NE(ex.blacklist()[0].reason.find("plan failed"), std::string::npos);
+
+  // The right goal fails at the controller: blacklisted; its fallback is tried next.
+  s = ex.update(corridor(), kRobot, GoalFeedback::kFailed, 1.0, planner.fn());
+  EXPECT_EQ(s.blacklisted, 3);
+  ASSERT_TRUE(s.new_goal) << s.message;
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kRightMidX, kTargetY)) << s.goal_x_m;
+  EXPECT_EQ(ex.blacklist()[2].reason, "goal failed");
+  // That fails too: nothing left -> home.
+  s = ex.update(corridor(), kRobot, GoalFeedback::kFailed, 2.0, planner.fn());
+  EXPECT_EQ(s.blacklisted, 4);
+  EXPECT_EQ(s.state, ExplorerState::kReturningHome) << s.message;
+  ASSERT_TRUE(s.new_goal);
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kRobot.x, kRobot.y));  // home = first pose
+  ASSERT_TRUE(s.goal_yaw_rad.has_value());
+  EXPECT_DOUBLE_EQ(*s.goal_yaw_rad, kRobot.theta);
+  // The blacklisted left targets were planned once each.
+  EXPECT_EQ(std::count_if(planner.asked.begin(), planner.asked.end(),
+                          [](const auto& p) { return p.first < 0.7; }),
+            2);
+}
+
+TEST(NavigationExplorer, TransientPlanFailureIsNotBlacklisted) {
+  FrontierExplorer ex{ExplorerOptions{}};
+  FakePlanner planner;
+  planner.fails = [](double, double) { return true; };
+  planner.transient = true;
+  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  EXPECT_FALSE(s.new_goal);
+  EXPECT_EQ(s.state, ExplorerState::kExploring);
+  EXPECT_EQ(s.blacklisted, 0);
+  EXPECT_EQ(planner.calls, 1);
+  EXPECT_NE(s.message.find("transient"), std::string::npos) << s.message;
+  planner.transient = false;
+  planner.fails = [](double, double) { return false; };
+  s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.5, planner.fn());
+  ASSERT_TRUE(s.new_goal);
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY));
+}
+
+TEST(NavigationExplorer, MaxPlanAttemptsEndsTheRound) {
+  ExplorerOptions o;
+  o.max_plan_attempts = 1;
+  FrontierExplorer ex{o};
+  FakePlanner planner;
+  // Every frontier target fails; home (the robot's start) plans.
+  planner.fails = [](double x, double y) { return !nearPoint(x, y, kRobot.x, kRobot.y); };
+  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  EXPECT_EQ(s.plan_attempts, 1);
+  EXPECT_EQ(s.blacklisted, 1);
+  EXPECT_FALSE(s.new_goal);
+  EXPECT_FALSE(s.has_goal);
+  EXPECT_EQ(s.state, ExplorerState::kExploring) << s.message;
+  EXPECT_NE(s.message.find("this round"), std::string::npos) << s.message;
+  // One frontier target per round: left, left middle, right, right middle; the round whose
+  // failure leaves nothing goes home at once (one more attempt).
+  for (int round = 2; round <= 3; ++round) {
+    s = ex.update(corridor(), kRobot, GoalFeedback::kNone, round, planner.fn());
+    EXPECT_EQ(s.plan_attempts, 1);
+    EXPECT_EQ(s.blacklisted, round);
+    EXPECT_EQ(s.state, ExplorerState::kExploring) << s.message;
+  }
+  s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 4.0, planner.fn());
+  EXPECT_EQ(s.blacklisted, 4);
+  EXPECT_EQ(s.plan_attempts, 2);
+  EXPECT_EQ(s.state, ExplorerState::kReturningHome) << s.message;
+  EXPECT_TRUE(s.new_goal);
+}
+
+TEST(NavigationExplorer, GoalTimeoutBlacklists) {
+  FrontierExplorer ex{ExplorerOptions{}};  // 60 s
+  FakePlanner planner;
+  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 100.0, planner.fn());
+  ASSERT_TRUE(s.new_goal);
+  s = ex.update(corridor(), kRobot, GoalFeedback::kActive, 159.0, planner.fn());
+  EXPECT_FALSE(s.new_goal);
+  EXPECT_EQ(s.blacklisted, 0);
+  s = ex.update(corridor(), kRobot, GoalFeedback::kActive, 160.5, planner.fn());
+  ASSERT_TRUE(s.new_goal) << s.message;
+  EXPECT_EQ(s.blacklisted, 1);
+  EXPECT_EQ(ex.blacklist()[0].reason, "timed out");
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftMidX, kTargetY));
+  EXPECT_NE(s.message.find("not reached within"), std::string::npos) << s.message;
+}
+
+TEST(NavigationExplorer, ReachedGoalsThenHomeThenDone) {
+  FrontierExplorer ex{ExplorerOptions{}};
+  const Pose2D home{0.55, 0.25, -1.0};
+  ex.setHome(home);
+  FakePlanner planner;
+  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_TRUE(s.new_goal);
+  // Reached, but the frontier is still there (the sensor could not resolve it from there): the
+  // target is "visited" and not chosen again; the frontier's middle is tried instead.
+  const Pose2D at_left{kLeftX, kTargetY, 0.0};
+  s = ex.update(corridor(), at_left, GoalFeedback::kReached, 5.0, planner.fn());
+  ASSERT_TRUE(s.new_goal) << s.message;
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftMidX, kTargetY)) << s.goal_x_m;
+  EXPECT_EQ(s.blacklisted, 1);
+  EXPECT_EQ(ex.blacklist()[0].reason, "reached");
+  EXPECT_NE(s.message.find("middle"), std::string::npos) << s.message;
+  // Still there: the left frontier is given up, the right one is next.
+  const Pose2D at_left_mid{kLeftMidX, kTargetY, 0.0};
+  s = ex.update(corridor(), at_left_mid, GoalFeedback::kReached, 8.0, planner.fn());
+  ASSERT_TRUE(s.new_goal) << s.message;
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kRightX, kTargetY)) << s.goal_x_m;
+  EXPECT_EQ(s.blacklisted, 2);
+  // Driving past the left frontier again (its detector target is the robot's own cell then)
+  // does not pull the robot back to it.
+  s = ex.update(corridor(), Pose2D{0.45, kTargetY, 0.0}, GoalFeedback::kActive, 9.0,
+                planner.fn());
+  EXPECT_FALSE(s.new_goal) << s.message;
+  // The right end is explored on the way and reached: only closed space is left -> home.
+  const Pose2D at_right{kRightX, kTargetY, 0.0};
+  s = ex.update(corridor("#", "#"), at_right, GoalFeedback::kReached, 15.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kReturningHome) << s.message;
+  ASSERT_TRUE(s.new_goal);
+  EXPECT_FALSE(s.stop);
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, home.x, home.y));
+  ASSERT_TRUE(s.goal_yaw_rad.has_value());
+  EXPECT_DOUBLE_EQ(*s.goal_yaw_rad, home.theta);
+  // Driving home.
+  s = ex.update(corridor("#", "#"), kRobot, GoalFeedback::kActive, 16.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kReturningHome);
+  EXPECT_FALSE(s.new_goal);
+  EXPECT_FALSE(s.stop);
+  // Home reached -> done, stop.
+  const Pose2D at_home{home.x + 0.02, home.y, home.theta};
+  s = ex.update(corridor("#", "#"), at_home, GoalFeedback::kReached, 20.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kDone);
+  EXPECT_TRUE(s.stop);
+  EXPECT_FALSE(s.new_goal);
+  EXPECT_NEAR(s.home_distance_m, 0.02, 1e-9);
+  EXPECT_NE(s.message.find("done"), std::string::npos) << s.message;
+  // Final: further updates only report it and plan nothing.
+  const int calls = planner.calls;
+  s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 21.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kDone);
+  EXPECT_FALSE(s.new_goal);
+  EXPECT_EQ(planner.calls, calls);
+  // reset() starts over.
+  ex.reset();
+  EXPECT_EQ(ex.state(), ExplorerState::kWaitingForMap);
+  EXPECT_TRUE(ex.blacklist().empty());
+  s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 30.0, planner.fn());
+  EXPECT_TRUE(s.new_goal);
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY));
+}
+
+TEST(NavigationExplorer, ClosedSpaceWithoutReturnHomeIsDone) {
+  ExplorerOptions o;
+  o.return_home = false;
+  FrontierExplorer ex{o};
+  FakePlanner planner;
+  const Pose2D robot{0.55, 0.35, 0.0};
+  const ExplorerStep s = ex.update(closedRoom(), robot, GoalFeedback::kNone, 0.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kDone) << s.message;
+  EXPECT_TRUE(s.stop);
+  EXPECT_FALSE(s.new_goal);
+  EXPECT_EQ(planner.calls, 0);
+}
+
+TEST(NavigationExplorer, UnplannableHomeFails) {
+  FrontierExplorer ex{ExplorerOptions{}};
+  FakePlanner planner;
+  planner.fails = [](double, double) { return true; };
+  const Pose2D robot{0.55, 0.35, 0.0};
+  const ExplorerStep s = ex.update(closedRoom(), robot, GoalFeedback::kNone, 0.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kFailed);
+  EXPECT_TRUE(s.stop);
+  EXPECT_NE(s.message.find("home"), std::string::npos) << s.message;
+  EXPECT_EQ(ex.state(), ExplorerState::kFailed);
+}
+
+TEST(NavigationExplorer, ResumesExploringWhenANewFrontierAppearsOnTheWayHome) {
+  FrontierExplorer ex{ExplorerOptions{}};
+  FakePlanner planner;
+  ExplorerStep s = ex.update(corridor("#", "#"), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_EQ(s.state, ExplorerState::kReturningHome);
+  s = ex.update(corridor("#", "?"), kRobot, GoalFeedback::kActive, 1.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kExploring) << s.message;
+  ASSERT_TRUE(s.new_goal);
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kRightX, kTargetY));
+}
+
+TEST(NavigationExplorer, BadInputLeavesTheStateUnchanged) {
+  FrontierExplorer ex{ExplorerOptions{}};
+  FakePlanner planner;
+  ExplorerStep s =
+      ex.update(corridor(), Pose2D{NAN, 0.0, 0.0}, GoalFeedback::kNone, 0.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kWaitingForMap);
+  EXPECT_FALSE(s.message.empty());
+  EXPECT_FALSE(ex.hasHome());  // a non-finite pose is not taken as home
+  OccupancyMap bad = corridor();
+  bad.cells.pop_back();
+  s = ex.update(bad, kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kWaitingForMap);
+  EXPECT_NE(s.message.find("cells"), std::string::npos) << s.message;
+  bad = corridor();
+  bad.resolution_m = 0.0;
+  s = ex.update(bad, kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kWaitingForMap);
+  EXPECT_EQ(planner.calls, 0);
+
+  s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_TRUE(s.new_goal);
+  s = ex.update(corridor(), kRobot, GoalFeedback::kActive, NAN, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kExploring);
+  EXPECT_TRUE(s.has_goal);
+  EXPECT_FALSE(s.new_goal);
+  EXPECT_FALSE(s.stop);
+  s = ex.update(bad, kRobot, GoalFeedback::kFailed, 1.0, planner.fn());
+  EXPECT_TRUE(s.has_goal);
+  EXPECT_EQ(s.blacklisted, 0);  // the feedback of an ignored update is not used
+  // Robot inside a wall, no free cell nearby: a message, the goal is kept.
+  s = ex.update(corridor(), Pose2D{1.5, -2.0, 0.0}, GoalFeedback::kActive, 1.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kExploring);
+  EXPECT_TRUE(s.has_goal);
+  EXPECT_NE(s.message.find("frontier detection failed"), std::string::npos) << s.message;
+  // An empty plan function never throws: treated as a transient failure.
+  FrontierExplorer ex2{ExplorerOptions{}};
+  s = ex2.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, PlanFunction{});
+  EXPECT_EQ(s.state, ExplorerState::kExploring);
+  EXPECT_FALSE(s.new_goal);
+  EXPECT_EQ(s.blacklisted, 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Closed loop: exploration of a small maze with a simulated lidar, the log-odds mapper, A* +
+// path simplification and the motion controller, kinematic unicycle at 20 Hz.
+
+constexpr double kRes = 0.05;
+constexpr int kWorldW = 80;  // 4.0 m
+constexpr int kWorldH = 70;  // 3.5 m
+constexpr double kRobotRadiusM = 0.1;
+
+// A 4 x 3.5 m maze: 0.1 m thick walls; three rooms joined by 1 m openings (top of the first
+// wall, bottom of the second), an island in the left room (a loop around it through 0.5 m
+// corridors), wall stubs in the middle and right rooms and a pillar leaving a 0.2 m slot that
+// the robot does not fit through (seen, not driven).
+OccupancyMap makeMaze() {
+  OccupancyMap m;
+  m.width = kWorldW;
+  m.height = kWorldH;
+  m.resolution_m = kRes;
+  m.cells.assign(static_cast<size_t>(kWorldW) * kWorldH, mapping::kFreeCell);
+  auto wall = [&](int c0, int r0, int c1, int r1) {  // inclusive cell ranges
+    for (int r = r0; r <= r1; ++r)
+      for (int c = c0; c <= c1; ++c) m.cells[static_cast<size_t>(r) * kWorldW + c] = 100;
+  };
+  wall(0, 0, kWorldW - 1, 1);
+  wall(0, kWorldH - 2, kWorldW - 1, kWorldH - 1);
+  wall(0, 0, 1, kWorldH - 1);
+  wall(kWorldW - 2, 0, kWorldW - 1, kWorldH - 1);
+  wall(30, 0, 31, 47);   // first wall, opening y 2.4 .. 3.4
+  wall(54, 22, 55, 69);  // second wall, opening y 0.1 .. 1.1
+  wall(12, 22, 19, 41);  // island in the left room
+  wall(32, 34, 43, 35);  // stub from the first wall into the middle room
+  wall(66, 42, 77, 43);  // stub from the right wall into the right room
+  wall(60, 54, 63, 57);  // pillar, 0.2 m from the second wall
+  return m;
+}
+
+// Free world cells 4-connected to the start cell.
+std::vector<std::pair<int, int>> reachableCells(const sim::World& world, int c0, int r0) {
+  std::vector<uint8_t> seen(static_cast<size_t>(kWorldW) * kWorldH, 0);
+  std::vector<std::pair<int, int>> out;
+  std::deque<std::pair<int, int>> q{{c0, r0}};
+  seen[static_cast<size_t>(r0) * kWorldW + c0] = 1;
+  while (!q.empty()) {
+    const auto [c, r] = q.front();
+    q.pop_front();
+    out.emplace_back(c, r);
+    const int dc[4] = {1, -1, 0, 0};
+    const int dr[4] = {0, 0, 1, -1};
+    for (int k = 0; k < 4; ++k) {
+      const int nc = c + dc[k];
+      const int nr = r + dr[k];
+      if (nc < 0 || nr < 0 || nc >= kWorldW || nr >= kWorldH) continue;
+      uint8_t& s = seen[static_cast<size_t>(nr) * kWorldW + nc];
+      if (s || world.cellSolid(nc, nr)) continue;
+      s = 1;
+      q.emplace_back(nc, nr);
+    }
+  }
+  return out;
+}
+
+// Distance (m) from a point to the nearest solid world cell (its square), searched within 0.5 m.
+double wallClearance(const sim::World& world, double x, double y) {
+  int col = 0, row = 0;
+  world.worldToCell(x, y, &col, &row);
+  double best = 0.5;
+  for (int r = row - 10; r <= row + 10; ++r) {
+    for (int c = col - 10; c <= col + 10; ++c) {
+      if (!world.cellSolid(c, r)) continue;
+      const double dx = std::max({c * kRes - x, 0.0, x - (c + 1) * kRes});
+      const double dy = std::max({r * kRes - y, 0.0, y - (r + 1) * kRes});
+      best = std::min(best, std::hypot(dx, dy));
+    }
+  }
+  return best;
+}
+
+TEST(NavigationExplorerClosedLoop, ExploresAMazeAndReturnsHome) {
+  const sim::World world(makeMaze());
+  const Pose2D home{0.35, 0.5, 0.0};
+
+  mapping::LogOddsGridOptions grid_options;
+  grid_options.width_cells = kWorldW;
+  grid_options.height_cells = kWorldH;
+  grid_options.resolution_m = kRes;
+  grid_options.origin_x_m = 0.0;
+  grid_options.origin_y_m = 0.0;
+  mapping::LogOddsGrid grid(grid_options);
+  mapping::MapperOptions mapper_options;
+  mapper_options.max_range_m = 5.0;
+  mapping::Mapper mapper(mapper_options);
+
+  // Fake 360-ray lidar at the robot centre, exact ranges. A hit is moved 0.01 m into the wall so
+  // its end point lies in the wall cell whichever side the ray comes from (castRay returns the
+  // distance to the wall cell's boundary).
+  constexpr int kRays = 360;
+  constexpr double kMaxRange = 5.0;
+  const double increment = 2.0 * M_PI / kRays;
+  std::vector<float> ranges(kRays);
+  auto scan = [&](const Pose2D& p) {
+    for (int i = 0; i < kRays; ++i) {
+      const double r = world.castRay(p.x, p.y, p.theta - M_PI + i * increment, kMaxRange);
+      ranges[i] = (r + 0.01 < kMaxRange) ? static_cast<float>(r + 0.01)
+                                         : std::numeric_limits<float>::infinity();
+    }
+    mapper.integrateScan(p, ranges, -M_PI, increment, 0.0, kMaxRange, &grid);
+  };
+
+  // Planner: unknown is an obstacle. The clearance is 0.2 m between cell centres rather than the
+  // planner's default 0.1 m: the collision check is a 0.1 m disc against the walls' squares, so
+  // 0.1 m centre-to-centre would already overlap a wall cell by half a cell, and the controller
+  // cuts corners between waypoints.
+  constexpr double kClearance = 0.2;
+  planning::ObstacleDistanceGrid dgrid{planning::ObstacleDistanceOptions{}};
+  planning::AStarOptions astar_options;
+  astar_options.min_clearance_m = kClearance;
+  planning::AStarPlanner planner(astar_options);
+  planning::PathSimplifierOptions simplify_options;
+  simplify_options.min_clearance_m = kClearance;
+
+  MotionControllerOptions controller_options;
+  controller_options.waypoint_tolerance_m = 0.05;
+  MotionController controller(controller_options);
+
+  Pose2D pose = home;
+  Path last_path;  // path of the last successful plan() (the explorer's goal is the last one)
+  int plans = 0;
+  PlanFunction plan = [&](double x, double y) {
+    ++plans;
+    PlanCheck check;
+    planning::Cell start, goal;
+    if (!planner.worldToCell({pose.x, pose.y}, &start) ||
+        !planner.worldToCell({x, y}, &goal)) {
+      check.message = "off the map";
+      return check;
+    }
+    if (!planning::isPassable(dgrid, start.col, start.row, kClearance)) {
+      // The robot drifted into the clearance band: start from the nearest passable cell.
+      double best = std::numeric_limits<double>::infinity();
+      planning::Cell best_cell = start;
+      for (int r = start.row - 3; r <= start.row + 3; ++r) {
+        for (int c = start.col - 3; c <= start.col + 3; ++c) {
+          if (!dgrid.inBounds(c, r) || !planning::isPassable(dgrid, c, r, kClearance)) continue;
+          const double d = std::hypot(c - start.col, r - start.row);
+          if (d < best) {
+            best = d;
+            best_cell = planning::Cell{c, r};
+          }
+        }
+      }
+      if (!std::isfinite(best)) {
+        check.message = "start blocked";
+        check.transient = true;
+        return check;
+      }
+      start = best_cell;
+    }
+    const planning::PlanResult result = planner.plan(start, goal);
+    if (!result.ok()) {
+      check.message = result.message;
+      return check;
+    }
+    last_path = Path{};
+    for (const planning::WorldPoint& p : planning::simplifyPath(result.cells, dgrid,
+                                                                simplify_options)) {
+      last_path.waypoints.push_back(Waypoint{p.x_m, p.y_m});
+    }
+    check.ok = true;
+    check.length_m = result.length_m;
+    return check;
+  };
+  NavigablePredicate navigable = [&](int col, int row) {
+    return planning::isPassable(dgrid, col, row, kClearance);
+  };
+
+  FrontierExplorer explorer{ExplorerOptions{}};
+  explorer.setHome(home);
+
+  constexpr double kDt = 0.05;  // 20 Hz control
+  constexpr int kMaxSteps = 20 * 1200;
+  double t = 0.0;
+  int collisions = 0;
+  int goals = 0;
+  double min_clearance = std::numeric_limits<double>::infinity();
+  bool goal_given = false;
+  ExplorerState final_state = ExplorerState::kExploring;
+  ExplorerStep last_step;
+  std::string last_message;
+  const bool verbose = std::getenv("MBOT_EXPLORE_VERBOSE") != nullptr;
+  for (int k = 0; k < kMaxSteps; ++k) {
+    if (k % 4 == 0) scan(pose);  // 5 Hz scans
+    if (k % 10 == 0) {           // 2 Hz explorer
+      const OccupancyMap map = grid.toOccupancyMap();
+      dgrid.setMap(map);
+      planner.setGrid(dgrid);
+      const GoalFeedback feedback = !goal_given              ? GoalFeedback::kNone
+                                    : controller.goalReached() ? GoalFeedback::kReached
+                                                               : GoalFeedback::kActive;
+      last_step = explorer.update(map, pose, feedback, t, plan, navigable);
+      if (verbose && (last_step.new_goal || last_step.stop || last_step.message != last_message)) {
+        std::printf("t %.1f robot (%.2f, %.2f) %s: %s\n", t, pose.x, pose.y,
+                    toString(last_step.state), last_step.message.c_str());
+      }
+      last_message = last_step.message;
+      if (verbose && last_step.state == ExplorerState::kReturningHome && last_step.new_goal) {
+        for (const Frontier& f : last_step.frontiers.frontiers) {
+          std::printf("  frontier %.2f m centroid (%.2f, %.2f) target %d (%.2f, %.2f)\n",
+                      f.length_m, f.centroid.x, f.centroid.y, f.has_target, f.target.x,
+                      f.target.y);
+        }
+        for (int r = map.height - 1; r >= 0; --r) {
+          std::string line;
+          for (int c = 0; c < map.width; ++c) {
+            const int v = map.at(c, r);
+            line += v < 0 ? ' ' : (v >= 50 ? '#' : (navigable(c, r) ? '.' : ','));
+          }
+          std::printf("  |%s|\n", line.c_str());
+        }
+      }
+      if (last_step.new_goal) {
+        Path path = last_path;
+        path.final_heading_rad = last_step.goal_yaw_rad;
+        ASSERT_TRUE(controller.setPath(path));
+        goal_given = true;
+        ++goals;
+      } else if (last_step.stop) {
+        controller.clear();
+        goal_given = false;
+      }
+      final_state = last_step.state;
+      if (final_state == ExplorerState::kDone || final_state == ExplorerState::kFailed) break;
+    }
+    const ControlCommand cmd = controller.update(pose, kDt);
+    // Exact unicycle integration over the step.
+    const double v = cmd.v_m_s;
+    const double w = cmd.w_rad_s;
+    if (std::abs(w) > 1e-9) {
+      pose.x += v / w * (std::sin(pose.theta + w * kDt) - std::sin(pose.theta));
+      pose.y -= v / w * (std::cos(pose.theta + w * kDt) - std::cos(pose.theta));
+    } else {
+      pose.x += v * kDt * std::cos(pose.theta);
+      pose.y += v * kDt * std::sin(pose.theta);
+    }
+    pose.theta = std::remainder(pose.theta + w * kDt, 2.0 * M_PI);
+    t += kDt;
+    if (world.discCollides(pose, kRobotRadiusM)) ++collisions;
+    min_clearance = std::min(min_clearance, wallClearance(world, pose.x, pose.y));
+  }
+
+  // Coverage: free world cells 4-connected to the start (all of them here, the 0.2 m slot
+  // included), known (not unknown) in the built map.
+  int c0 = 0, r0 = 0;
+  world.worldToCell(home.x, home.y, &c0, &r0);
+  const std::vector<std::pair<int, int>> reachable = reachableCells(world, c0, r0);
+  const OccupancyMap map = grid.toOccupancyMap();
+  int known = 0;
+  for (const auto& [c, r] : reachable) known += map.at(c, r) != mapping::kUnknownCell;
+  const double coverage = static_cast<double>(known) / reachable.size();
+  const double home_error = std::hypot(pose.x - home.x, pose.y - home.y);
+  std::printf(
+      "[ closed loop ] state %s after %.1f s simulated: %d goals, %d plan calls, %d blacklisted, "
+      "coverage %.1f %% (%d / %zu reachable free cells), final error %.3f m / %.3f rad, "
+      "collisions %d, min wall clearance %.3f m\n",
+      toString(final_state), t, goals, plans, last_step.blacklisted, 100.0 * coverage, known,
+      reachable.size(), home_error, std::remainder(pose.theta - home.theta, 2.0 * M_PI),
+      collisions, min_clearance);
+  std::printf("[ closed loop ] last message: %s\n", last_step.message.c_str());
+
+  EXPECT_EQ(final_state, ExplorerState::kDone) << last_step.message;
+  EXPECT_GE(coverage, 0.95);
+  EXPECT_EQ(collisions, 0);
+  EXPECT_LT(home_error, 0.05);
+}
+
+}  // namespace
+}  // namespace mbot::navigation
