@@ -295,8 +295,7 @@ TEST(NavigationExplorer, ReachedGoalsThenHomeThenDone) {
   EXPECT_EQ(s.blacklisted, 2);
   // Driving past the left frontier again (its detector target is the robot's own cell then)
   // does not pull the robot back to it.
-  s = ex.update(corridor(), Pose2D{0.45, kTargetY, 0.0}, GoalFeedback::kActive, 9.0,
-                planner.fn());
+  s = ex.update(corridor(), Pose2D{0.45, kTargetY, 0.0}, GoalFeedback::kActive, 9.0, planner.fn());
   EXPECT_FALSE(s.new_goal) << s.message;
   // The right end is explored on the way and reached: only closed space is left -> home.
   const Pose2D at_right{kRightX, kTargetY, 0.0};
@@ -358,6 +357,39 @@ TEST(NavigationExplorer, UnplannableHomeFails) {
   EXPECT_TRUE(s.stop);
   EXPECT_NE(s.message.find("home"), std::string::npos) << s.message;
   EXPECT_EQ(ex.state(), ExplorerState::kFailed);
+}
+
+TEST(NavigationExplorer, FailedHomeGoalIsReplannedThenFails) {
+  ExplorerOptions o;
+  o.max_plan_attempts = 2;
+  FrontierExplorer ex{o};
+  FakePlanner planner;
+  const Pose2D robot{0.55, 0.35, 0.0};
+  ExplorerStep s = ex.update(closedRoom(), robot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_EQ(s.state, ExplorerState::kReturningHome);
+  EXPECT_TRUE(s.new_goal);
+  s = ex.update(closedRoom(), robot, GoalFeedback::kFailed, 1.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kReturningHome) << s.message;
+  EXPECT_TRUE(s.new_goal);  // home again
+  EXPECT_TRUE(s.goal_yaw_rad.has_value());
+  s = ex.update(closedRoom(), robot, GoalFeedback::kFailed, 2.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kFailed) << s.message;
+  EXPECT_TRUE(s.stop);
+  EXPECT_FALSE(s.new_goal);
+}
+
+TEST(NavigationExplorer, HomeTimeoutFails) {
+  FrontierExplorer ex{ExplorerOptions{}};
+  FakePlanner planner;
+  const Pose2D robot{0.55, 0.35, 0.0};
+  ExplorerStep s = ex.update(closedRoom(), robot, GoalFeedback::kNone, 10.0, planner.fn());
+  ASSERT_EQ(s.state, ExplorerState::kReturningHome);
+  s = ex.update(closedRoom(), robot, GoalFeedback::kActive, 69.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kReturningHome);
+  s = ex.update(closedRoom(), robot, GoalFeedback::kActive, 71.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kFailed) << s.message;
+  EXPECT_TRUE(s.stop);
+  EXPECT_NE(s.message.find("home not reached"), std::string::npos) << s.message;
 }
 
 TEST(NavigationExplorer, ResumesExploringWhenANewFrontierAppearsOnTheWayHome) {
@@ -490,9 +522,18 @@ double wallClearance(const sim::World& world, double x, double y) {
   return best;
 }
 
-TEST(NavigationExplorerClosedLoop, ExploresAMazeAndReturnsHome) {
+struct ClosedLoopResult {
+  ExplorerState state = ExplorerState::kWaitingForMap;
+  std::string last_message;
+  double coverage = 0.0;
+  double home_error_m = 0.0;
+  int collisions = 0;
+  double sim_time_s = 0.0;
+};
+
+// Explores the maze from `home` (the start pose) until done/failed or 1200 s simulated.
+ClosedLoopResult exploreMaze(const Pose2D& home) {
   const sim::World world(makeMaze());
-  const Pose2D home{0.35, 0.5, 0.0};
 
   mapping::LogOddsGridOptions grid_options;
   grid_options.width_cells = kWorldW;
@@ -544,8 +585,7 @@ TEST(NavigationExplorerClosedLoop, ExploresAMazeAndReturnsHome) {
     ++plans;
     PlanCheck check;
     planning::Cell start, goal;
-    if (!planner.worldToCell({pose.x, pose.y}, &start) ||
-        !planner.worldToCell({x, y}, &goal)) {
+    if (!planner.worldToCell({pose.x, pose.y}, &start) || !planner.worldToCell({x, y}, &goal)) {
       check.message = "off the map";
       return check;
     }
@@ -576,8 +616,8 @@ TEST(NavigationExplorerClosedLoop, ExploresAMazeAndReturnsHome) {
       return check;
     }
     last_path = Path{};
-    for (const planning::WorldPoint& p : planning::simplifyPath(result.cells, dgrid,
-                                                                simplify_options)) {
+    for (const planning::WorldPoint& p :
+         planning::simplifyPath(result.cells, dgrid, simplify_options)) {
       last_path.waypoints.push_back(Waypoint{p.x_m, p.y_m});
     }
     check.ok = true;
@@ -608,7 +648,7 @@ TEST(NavigationExplorerClosedLoop, ExploresAMazeAndReturnsHome) {
       const OccupancyMap map = grid.toOccupancyMap();
       dgrid.setMap(map);
       planner.setGrid(dgrid);
-      const GoalFeedback feedback = !goal_given              ? GoalFeedback::kNone
+      const GoalFeedback feedback = !goal_given                ? GoalFeedback::kNone
                                     : controller.goalReached() ? GoalFeedback::kReached
                                                                : GoalFeedback::kActive;
       last_step = explorer.update(map, pose, feedback, t, plan, navigable);
@@ -620,8 +660,7 @@ TEST(NavigationExplorerClosedLoop, ExploresAMazeAndReturnsHome) {
       if (verbose && last_step.state == ExplorerState::kReturningHome && last_step.new_goal) {
         for (const Frontier& f : last_step.frontiers.frontiers) {
           std::printf("  frontier %.2f m centroid (%.2f, %.2f) target %d (%.2f, %.2f)\n",
-                      f.length_m, f.centroid.x, f.centroid.y, f.has_target, f.target.x,
-                      f.target.y);
+                      f.length_m, f.centroid.x, f.centroid.y, f.has_target, f.target.x, f.target.y);
         }
         for (int r = map.height - 1; r >= 0; --r) {
           std::string line;
@@ -635,7 +674,7 @@ TEST(NavigationExplorerClosedLoop, ExploresAMazeAndReturnsHome) {
       if (last_step.new_goal) {
         Path path = last_path;
         path.final_heading_rad = last_step.goal_yaw_rad;
-        ASSERT_TRUE(controller.setPath(path));
+        EXPECT_TRUE(controller.setPath(path));
         goal_given = true;
         ++goals;
       } else if (last_step.stop) {
@@ -677,14 +716,24 @@ TEST(NavigationExplorerClosedLoop, ExploresAMazeAndReturnsHome) {
       "coverage %.1f %% (%d / %zu reachable free cells), final error %.3f m / %.3f rad, "
       "collisions %d, min wall clearance %.3f m\n",
       toString(final_state), t, goals, plans, last_step.blacklisted, 100.0 * coverage, known,
-      reachable.size(), home_error, std::remainder(pose.theta - home.theta, 2.0 * M_PI),
-      collisions, min_clearance);
+      reachable.size(), home_error, std::remainder(pose.theta - home.theta, 2.0 * M_PI), collisions,
+      min_clearance);
   std::printf("[ closed loop ] last message: %s\n", last_step.message.c_str());
+  return ClosedLoopResult{final_state, last_step.message, coverage, home_error, collisions, t};
+}
 
-  EXPECT_EQ(final_state, ExplorerState::kDone) << last_step.message;
-  EXPECT_GE(coverage, 0.95);
-  EXPECT_EQ(collisions, 0);
-  EXPECT_LT(home_error, 0.05);
+// The seed's exploration loop closed over the real mapping/planning/control code. Coverage is
+// measured over every free world cell 4-connected to the start (not only those the robot fits
+// to), so it includes the 0.2 m slot and the cells along the walls.
+TEST(NavigationExplorerClosedLoop, ExploresAMazeAndReturnsHome) {
+  for (const Pose2D& home : {Pose2D{0.35, 0.5, 0.0}, Pose2D{3.6, 1.5, 2.0}}) {
+    SCOPED_TRACE("start (" + std::to_string(home.x) + ", " + std::to_string(home.y) + ")");
+    const ClosedLoopResult r = exploreMaze(home);
+    EXPECT_EQ(r.state, ExplorerState::kDone) << r.last_message;
+    EXPECT_GE(r.coverage, 0.95);
+    EXPECT_EQ(r.collisions, 0);
+    EXPECT_LT(r.home_error_m, 0.05);
+  }
 }
 
 }  // namespace

@@ -163,7 +163,8 @@ std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
   };
   // FrontierDetector's default rule when no predicate is given.
   const double res = map.resolution_m;
-  const int clearance_cells = static_cast<int>(std::ceil(options_.frontier.default_clearance_m / res));
+  const int clearance_cells =
+      static_cast<int>(std::ceil(options_.frontier.default_clearance_m / res));
   const double clearance_sq = std::pow(options_.frontier.default_clearance_m / res, 2);
   auto isNavigable = [&](int col, int row) {
     if (!isFree(col, row)) return false;
@@ -234,8 +235,8 @@ bool FrontierExplorer::chooseFrontier(const mapping::OccupancyMap& map,
     if (todo.empty()) break;
     if (tried >= options_.max_plan_attempts) {
       std::ostringstream msg;
-      msg << "no frontier planned this round (" << tried << " tried and blacklisted: "
-          << failures.str() << ")";
+      msg << "no frontier planned this round (" << tried
+          << " tried and blacklisted: " << failures.str() << ")";
       step->message = msg.str();
       return true;
     }
@@ -248,9 +249,10 @@ bool FrontierExplorer::chooseFrontier(const mapping::OccupancyMap& map,
       goal_ = Goal{c.x_m, c.y_m, now_s, check.length_m, false};
       step->new_goal = true;
       std::ostringstream msg;
-      msg << "new frontier goal " << point(c.x_m, c.y_m) << (c.middle ? " (middle of frontier of " : " (frontier of ")
-          << c.frontier->length_m << " m, centroid "
-          << c.frontier->centroid_distance_m << " m away, plan " << check.length_m << " m)";
+      msg << "new frontier goal " << point(c.x_m, c.y_m)
+          << (c.middle ? " (middle of frontier of " : " (frontier of ") << c.frontier->length_m
+          << " m, centroid " << c.frontier->centroid_distance_m << " m away, plan "
+          << check.length_m << " m)";
       if (tried > 1) msg << " after " << tried - 1 << " unplannable: " << failures.str();
       step->message = msg.str();
       return true;
@@ -270,8 +272,7 @@ bool FrontierExplorer::chooseFrontier(const mapping::OccupancyMap& map,
   return false;
 }
 
-void FrontierExplorer::finishExploring(double now_s, const PlanFunction& plan,
-                                       ExplorerStep* step) {
+void FrontierExplorer::finishExploring(double now_s, const PlanFunction& plan, ExplorerStep* step) {
   const std::string prefix = step->message;
   if (!options_.return_home || !home_) {
     state_ = ExplorerState::kDone;
@@ -290,16 +291,16 @@ void FrontierExplorer::finishExploring(double now_s, const PlanFunction& plan,
     ++home_goals_;
     step->new_goal = true;
     std::ostringstream msg;
-    msg << prefix << "no frontier left: returning home " << point(home_->x, home_->y)
-        << " (plan " << check.length_m << " m)";
+    msg << prefix << "no frontier left: returning home " << point(home_->x, home_->y) << " (plan "
+        << check.length_m << " m)";
     step->message = msg.str();
     return;
   }
   if (check.transient) {
     if (goal_) step->stop = true;
     goal_.reset();
-    step->message = prefix + "no frontier left, plan home failed (transient, retried): " +
-                    check.message;
+    step->message =
+        prefix + "no frontier left, plan home failed (transient, retried): " + check.message;
     return;
   }
   state_ = ExplorerState::kFailed;
@@ -315,8 +316,8 @@ void FrontierExplorer::stepExploring(const mapping::OccupancyMap& map,
                                      const NavigablePredicate& navigable, ExplorerStep* step) {
   step->frontiers = detector_.find(map, robot.x, robot.y, navigable);
   if (step->frontiers.status != FrontierStatus::kOk) {
-    step->message = std::string("frontier detection failed (") +
-                    toString(step->frontiers.status) + "): " + step->frontiers.message;
+    step->message = std::string("frontier detection failed (") + toString(step->frontiers.status) +
+                    "): " + step->frontiers.message;
     return;  // keep the current goal, if any
   }
 
@@ -360,8 +361,7 @@ void FrontierExplorer::stepExploring(const mapping::OccupancyMap& map,
 void FrontierExplorer::stepReturningHome(const mapping::OccupancyMap& map,
                                          const geometry::Pose2D& robot, GoalFeedback feedback,
                                          double now_s, const PlanFunction& plan,
-                                         const NavigablePredicate& navigable,
-                                         ExplorerStep* step) {
+                                         const NavigablePredicate& navigable, ExplorerStep* step) {
   step->frontiers = detector_.find(map, robot.x, robot.y, navigable);
   if (goal_ && now_s < goal_->start_s) goal_->start_s = now_s;  // the clock jumped back
   if (feedback == GoalFeedback::kReached) {

@@ -14,19 +14,27 @@
 //         target_radius_m + blacklist_radius_m of the goal (not blacklisted). A frontier that
 //         merely shrinks or moves a little keeps the goal, so the explorer does not switch goals
 //         on every map update (no thrashing), even when a nearer frontier appears meanwhile.
-//     Without a goal, the frontiers with a target that is not within blacklist_radius_m of a
-//     blacklisted point are tried nearest centroid first, at most max_plan_attempts per update:
-//     plan() to the target; the first that plans becomes the goal (new_goal). A target whose
-//     plan fails is blacklisted (unless the failure is marked transient: then the round ends and
-//     is retried on the next update, nothing blacklisted). If every candidate failed, or there
-//     was none, exploration is over:
+//     Without a goal, goal candidates are tried nearest frontier centroid first, at most
+//     max_plan_attempts plan() calls per update. A frontier's candidate is its detector target
+//     (the navigable cell nearest the robot within target_radius_m of it), or, when that one is
+//     unusable, a fallback: the navigable cell nearest the frontier's middle (its cell nearest
+//     the centroid) within target_radius_m. A point is unusable when it lies within
+//     blacklist_radius_m of a blacklisted point, or within 1.5 cells of the robot (the robot
+//     already stands there and has scanned from there; the detector's target sits at the
+//     robot whenever it is within target_radius_m of a frontier, e.g. on the near side of the
+//     end of a wall the frontier lies behind). So each frontier gets at most two attempts from
+//     a given robot region, and the fallback takes the robot to where the frontier can be seen.
+//     The first candidate whose plan() succeeds becomes the goal (new_goal). A candidate whose
+//     plan fails is blacklisted (unless the failure is marked transient: then the round ends
+//     and is retried on the next update, nothing blacklisted). If every candidate failed, or
+//     there was none, exploration is over:
 //       return_home: plan() home; ok -> kReturningHome with new_goal = home (with its heading);
 //                    non-transient failure -> kFailed (stop); transient -> retried next update.
 //       else:        kDone (stop).
 //   kReturningHome: kReached -> kDone (stop). kFailed feedback -> home is planned again (up to
 //     max_plan_attempts home goals in all), plan failure -> kFailed. Timeout -> kFailed.
-//     If resume_on_new_frontier and a (non-blacklisted) frontier appeared meanwhile (the robot
-//     saw new space on its way), exploration resumes with it.
+//     If resume_on_new_frontier and a usable candidate appeared meanwhile (the robot saw new
+//     space on its way), exploration resumes with it.
 //   kDone, kFailed: final until reset(); update() only reports the state.
 //
 // Inputs are never trusted at update time: a non-finite pose or time, or an inconsistent map,
@@ -55,12 +63,12 @@ struct ExplorerOptions {
   FrontierOptions frontier;          // passed to FrontierDetector
   double blacklist_radius_m = 0.25;  // a frontier whose target lies within this of a blacklisted
                                      // goal is skipped (>= 0)
-  int max_plan_attempts = 10;  // frontiers tried (nearest centroid first) per decision before
-                               // giving up this round (>= 1)
-  double goal_timeout_s = 60.0;  // a goal not reached within this is blacklisted (> 0)
-  bool return_home = true;       // when no frontier is left: drive to the home pose, then done
-  double home_tolerance_m = 0.05;  // informational: robot distance to home reported when done
-                                   // (>= 0); a larger final distance is mentioned in the message
+  int max_plan_attempts = 10;        // frontiers tried (nearest centroid first) per decision before
+                                     // giving up this round (>= 1)
+  double goal_timeout_s = 60.0;      // a goal not reached within this is blacklisted (> 0)
+  bool return_home = true;           // when no frontier is left: drive to the home pose, then done
+  double home_tolerance_m = 0.05;    // informational: robot distance to home reported when done
+                                     // (>= 0); a larger final distance is mentioned in the message
   // While returning home, resume exploring when a new frontier (not blacklisted) appears.
   bool resume_on_new_frontier = true;
 
@@ -99,10 +107,10 @@ struct ExplorerStep {
   double goal_y_m = 0.0;
   std::optional<double> goal_yaw_rad;  // home goal carries the home heading
   double goal_plan_length_m = 0.0;     // PlanCheck::length_m of the current goal
-  std::string message;  // human-readable reason for what happened this step (log/status)
-  FrontierResult frontiers;  // last detection (for rviz markers); empty when none ran
-  int blacklisted = 0;       // size of the blacklist (failed, timed-out and reached goals)
-  int plan_attempts = 0;     // plan() calls made in this step
+  std::string message;           // human-readable reason for what happened this step (log/status)
+  FrontierResult frontiers;      // last detection (for rviz markers); empty when none ran
+  int blacklisted = 0;           // size of the blacklist (failed, timed-out and reached goals)
+  int plan_attempts = 0;         // plan() calls made in this step
   double home_distance_m = 0.0;  // robot -> home (0 before a home is known)
 };
 
@@ -158,8 +166,7 @@ class FrontierExplorer {
   bool usable(double x_m, double y_m, const mapping::OccupancyMap& map,
               const geometry::Pose2D& robot) const;
   // Goal candidates in trial order (frontiers nearest centroid first, one candidate each).
-  std::vector<Candidate> candidates(const mapping::OccupancyMap& map,
-                                    const geometry::Pose2D& robot,
+  std::vector<Candidate> candidates(const mapping::OccupancyMap& map, const geometry::Pose2D& robot,
                                     const NavigablePredicate& navigable,
                                     const FrontierResult& result) const;
   void addToBlacklist(const Goal& goal, const std::string& reason);
