@@ -69,7 +69,7 @@ struct ExplorerOptions {
   bool return_home = true;           // when no frontier is left: drive to the home pose, then done
   double home_tolerance_m = 0.05;    // informational: robot distance to home reported when done
                                      // (>= 0); a larger final distance is mentioned in the message
-  // While returning home, resume exploring when a new frontier (not blacklisted) appears.
+  // While returning home, resume exploring when a usable frontier candidate appears.
   bool resume_on_new_frontier = true;
 
   // "" when valid, else one "<prefix><field>: reason" line per bad field.
