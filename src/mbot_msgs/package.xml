@@ -2,12 +2,13 @@
 <package format="2">
   <name>mbot_msgs</name>
   <version>0.1.0</version>
-  <description>MBot messages that no standard ROS package provides (raw wheel encoders, motor duty, simulator teleport).</description>
+  <description>MBot messages that no standard ROS package provides (raw wheel encoders, motor duty, simulator teleport, map saving, navigation status and plan requests).</description>
   <maintainer email="mbot@example.org">MBot ROS suite developers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>message_generation</build_depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
   <exec_depend>message_runtime</exec_depend>
 </package>

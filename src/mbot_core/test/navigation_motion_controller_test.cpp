@@ -315,6 +315,15 @@ TEST(NavigationMotionController, StatusIdleInvalidAndClear) {
   EXPECT_NEAR(cmd.v_m_s, std::max(0.0, v_before - 0.5 * 0.05), 1e-12);
   c.reset();
   EXPECT_EQ(c.update(pose, 0.05).v_m_s, 0.0);
+  // resetCommand keeps the path: it drives on from standstill at the acceleration limit.
+  ASSERT_TRUE(c.setPath(path));
+  for (int i = 0; i < 10; ++i) cmd = c.update(pose, 0.05);
+  ASSERT_GT(cmd.v_m_s, 0.05 * 0.5);
+  c.resetCommand();
+  EXPECT_TRUE(c.hasPath());
+  cmd = c.update(pose, 0.05);
+  EXPECT_EQ(cmd.status, ControllerStatus::kDriving);
+  EXPECT_NEAR(cmd.v_m_s, 0.5 * 0.05, 1e-9);
 }
 
 }  // namespace

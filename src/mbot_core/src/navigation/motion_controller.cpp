@@ -151,6 +151,10 @@ void MotionController::clear() {
 
 void MotionController::reset() {
   clear();
+  resetCommand();
+}
+
+void MotionController::resetCommand() {
   last_v_ = 0.0;
   last_w_ = 0.0;
 }

@@ -133,6 +133,9 @@ class MotionController {
   void clear();
   // Forgets the last command too (e.g. after the robot was stopped externally).
   void reset();
+  // Forgets only the last command and keeps the path: the robot was held still (e.g. while its
+  // pose was stale) and drives on from standstill, within the acceleration limits.
+  void resetCommand();
 
   // One control step: robot pose in the path's frame, dt = time since the previous command (s).
   ControlCommand update(const geometry::Pose2D& pose, double dt_s);

@@ -1,0 +1,19 @@
+# frontier_explorer (mbot_navigation): seed report II-C (Algorithm 4, nearest frontier first).
+global_frame: map
+robot_frame: base_link
+planner_ns: astar_planner
+controller_ns: motion_controller
+update_rate_hz: 2.0
+# Targets must be goals the planner accepts: keep these equal to astar_planner.yaml's.
+min_clearance_m: 0.15
+occupied_threshold: 50
+max_free_value: 49           # nav_msgs cells 0..49 are free (the SLAM map publishes 0 / 100 / -1)
+min_frontier_length_m: 0.15  # shorter frontiers (3 cells at 0.05 m) are noise
+start_search_radius_m: 0.3
+target_radius_m: 0.5         # a target is a navigable cell within this of the frontier
+blacklist_radius_m: 0.25
+max_plan_attempts: 10
+goal_timeout_s: 60.0
+return_home: true
+home_tolerance_m: 0.05
+resume_on_new_frontier: true

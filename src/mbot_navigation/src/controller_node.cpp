@@ -1,0 +1,175 @@
+#include "mbot_navigation/controller_node.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "mbot_navigation/ros_conversions.h"
+#include "mbot_ros_common/param_reader.h"
+
+namespace mbot_navigation {
+
+namespace nav = mbot::navigation;
+
+bool loadControllerOptions(const ros::NodeHandle& pnh, ControllerNodeOptions* o,
+                           std::string* error) {
+  mbot_ros_common::ParamReader p(pnh);
+  nav::MotionControllerOptions& c = o->controller;
+  p.readNonEmpty("global_frame", &o->global_frame);
+  p.readNonEmpty("robot_frame", &o->robot_frame);
+  p.readInRange("control_rate_hz", &o->control_rate_hz, 1.0, 200.0);
+  p.readInRange("pose_timeout_s", &o->pose_timeout_s, 0.01, 10.0);
+  p.readInRange("stop_hold_s", &o->stop_hold_s, 0.0, 10.0);
+  p.read("use_goal_heading", &o->use_goal_heading);
+  // Gains: any finite value is read; Eq. 5 decides below.
+  p.readInRange("k_rho", &c.gains.k_rho, -1e6, 1e6);
+  p.readInRange("k_alpha", &c.gains.k_alpha, -1e6, 1e6);
+  p.readInRange("k_beta", &c.gains.k_beta, -1e6, 1e6);
+  p.readInRange("max_linear_speed_m_s", &c.max_linear_speed_m_s, 0.01, 2.0);
+  p.readInRange("max_angular_speed_rad_s", &c.max_angular_speed_rad_s, 0.01, 10.0);
+  p.readInRange("max_linear_accel_m_s2", &c.max_linear_accel_m_s2, 0.01, 10.0);
+  p.readInRange("max_angular_accel_rad_s2", &c.max_angular_accel_rad_s2, 0.01, 50.0);
+  p.readInRange("max_gain_dt", &c.max_gain_dt, 0.01, 1.0);
+  p.readInRange("waypoint_tolerance_m", &c.waypoint_tolerance_m, 0.001, 2.0);
+  p.readInRange("goal_position_tolerance_m", &c.goal_position_tolerance_m, 0.001, 1.0);
+  p.readInRange("goal_heading_tolerance_rad", &c.goal_heading_tolerance_rad, 0.001, 3.2);
+  p.readInRange("turn_in_place_enter_rad", &c.turn_in_place_enter_rad, 0.0, 3.2);
+  p.readInRange("turn_in_place_exit_rad", &c.turn_in_place_exit_rad, 0.0, 3.2);
+  const std::string stability = nav::checkStrongStability(c.gains);
+  if (!stability.empty()) {
+    p.fail("unstable gains " + pnh.resolveName("k_rho") + "/k_alpha/k_beta: " + stability);
+  }
+  const std::string invalid = c.validate(pnh.getNamespace() + "/");
+  if (!invalid.empty()) p.fail(invalid);
+  if (!p.finish()) {
+    *error = p.error();
+    return false;
+  }
+  return true;
+}
+
+ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh,
+                               const ControllerNodeOptions& options)
+    : nh_(nh),
+      pnh_(pnh),
+      options_(options),
+      tf_listener_(tf_),
+      controller_(options.controller) {
+  cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 5);
+  status_pub_ = pnh_.advertise<mbot_msgs::NavStatus>("status", 5, true);
+  setState("idle", "waiting for a plan on /plan", 0.0, true);
+  plan_sub_ = nh_.subscribe("plan", 2, &ControllerNode::onPlan, this);
+  timer_ = nh_.createTimer(ros::Duration(1.0 / options_.control_rate_hz), &ControllerNode::onTimer,
+                           this);
+}
+
+void ControllerNode::setState(const std::string& state, const std::string& message,
+                              double distance_m, bool force) {
+  const ros::Time now = ros::Time::now();
+  // On every change, and once a second while driving (distance left).
+  if (!force && state == state_ && (now - last_status_).toSec() < 1.0) return;
+  state_ = state;
+  last_status_ = now;
+  mbot_msgs::NavStatus s = makeStatus(now, state, message);
+  s.goal = goal_;
+  s.distance_m = distance_m;
+  status_pub_.publish(s);
+}
+
+void ControllerNode::publishZero(const ros::Time& now) {
+  if (moving_) {
+    moving_ = false;
+    holding_stop_ = true;
+    stopped_at_ = now;
+  }
+  if (holding_stop_) {
+    cmd_pub_.publish(geometry_msgs::Twist());
+    if ((now - stopped_at_).toSec() >= options_.stop_hold_s) holding_stop_ = false;
+  }
+}
+
+void ControllerNode::onPlan(const nav_msgs::Path::ConstPtr& msg) {
+  if (msg->poses.empty()) {
+    controller_.clear();
+    goal_ = geometry_msgs::PoseStamped();
+    setState("cancelled", "empty plan: stopping", 0.0, true);
+    publishZero(ros::Time::now());
+    return;
+  }
+  if (!msg->header.frame_id.empty() && msg->header.frame_id != options_.global_frame) {
+    ROS_ERROR("motion_controller: plan refused: frame '%s' is not global_frame '%s'",
+              msg->header.frame_id.c_str(), options_.global_frame.c_str());
+    controller_.clear();
+    setState("idle", "plan refused: wrong frame '" + msg->header.frame_id + "'", 0.0, true);
+    return;
+  }
+  nav::Path path;
+  for (const auto& p : msg->poses) path.waypoints.push_back({p.pose.position.x, p.pose.position.y});
+  const auto& q = msg->poses.back().pose.orientation;
+  if (options_.use_goal_heading && isUnitQuaternion(q)) path.final_heading_rad = yawOf(q);
+  if (!controller_.setPath(path)) {
+    ROS_ERROR("motion_controller: plan refused: non-finite waypoint");
+    controller_.clear();
+    setState("idle", "plan refused: non-finite waypoint", 0.0, true);
+    return;
+  }
+  goal_ = msg->poses.back();
+  goal_.header = msg->header;
+  setState("driving", "new plan with " + std::to_string(msg->poses.size()) + " waypoints", 0.0,
+           true);
+}
+
+void ControllerNode::onTimer(const ros::TimerEvent&) {
+  const ros::Time now = ros::Time::now();
+  if (!controller_.hasPath()) {
+    publishZero(now);
+    last_update_ = ros::Time();
+    return;
+  }
+  mbot::geometry::Pose2D pose;
+  ros::Time stamp;
+  std::string error;
+  bool fresh = lookupPose(tf_, options_.global_frame, options_.robot_frame, &pose, &stamp, &error);
+  if (fresh && (now - stamp).toSec() > options_.pose_timeout_s) {
+    fresh = false;
+    std::ostringstream m;
+    m << "pose is " << (now - stamp).toSec() << " s old (pose_timeout_s " << options_.pose_timeout_s
+      << ")";
+    error = m.str();
+  }
+  if (!fresh) {
+    ROS_WARN_THROTTLE(2.0, "motion_controller: stopped: %s", error.c_str());
+    controller_.resetCommand();  // held still: drive on from standstill, path kept
+    setState("stale_pose", error, 0.0);
+    publishZero(now);
+    last_update_ = ros::Time();
+    return;
+  }
+  const double dt = last_update_.isZero() ? 1.0 / options_.control_rate_hz
+                                          : (now - last_update_).toSec();
+  last_update_ = now;
+  if (dt <= 0.0) return;  // sim time jumped back (bag loop): wait for the next tick
+  const nav::ControlCommand cmd = controller_.update(pose, std::min(dt, 0.5));
+  switch (cmd.status) {
+    case nav::ControllerStatus::kGoalReached:
+      setState("goal_reached", "goal reached", 0.0);
+      controller_.clear();
+      publishZero(now);
+      return;
+    case nav::ControllerStatus::kInvalidInput:
+      setState("idle", "invalid controller input", 0.0);
+      publishZero(now);
+      return;
+    default:
+      break;
+  }
+  setState(nav::toString(cmd.status), "following the plan", cmd.distance_to_goal_m);
+  geometry_msgs::Twist twist;
+  twist.linear.x = cmd.v_m_s;
+  twist.angular.z = cmd.w_rad_s;
+  cmd_pub_.publish(twist);
+  moving_ = true;
+  holding_stop_ = false;
+}
+
+}  // namespace mbot_navigation

@@ -1,0 +1,312 @@
+#include "mbot_navigation/planner_node.h"
+
+#include <tf2/exceptions.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "mbot_core/planning/nearest_passable.h"
+#include "mbot_navigation/ros_conversions.h"
+#include "mbot_ros_common/param_reader.h"
+
+namespace mbot_navigation {
+
+namespace planning = mbot::planning;
+
+bool loadPlannerOptions(const ros::NodeHandle& pnh, PlannerNodeOptions* o, std::string* error) {
+  mbot_ros_common::ParamReader p(pnh);
+  p.readNonEmpty("global_frame", &o->global_frame);
+  p.readNonEmpty("robot_frame", &o->robot_frame);
+  p.readInRange("min_clearance_m", &o->astar.min_clearance_m, 0.0, 2.0);
+  p.readInRange("cost_band_m", &o->astar.cost_band_m, 0.0, 5.0);
+  p.readInRange("cost_weight", &o->astar.cost_weight, 0.0, 1000.0);
+  p.readInRange("cost_exponent", &o->astar.cost_exponent, 0.01, 10.0);
+  p.readInRange("max_expansions", &o->astar.max_expansions, 0, 1e9);
+  p.readInRange("occupied_threshold", &o->distance.occupied_threshold, 1, 100);
+  p.read("unknown_is_obstacle", &o->distance.unknown_is_obstacle);
+  p.readInRange("max_distance_m", &o->distance.max_distance_m, 0.01, 100.0);
+  p.readInRange("max_segment_length_m", &o->simplifier.max_segment_length_m, 0.0, 100.0);
+  p.readInRange("start_escape_radius_m", &o->start_escape_radius_m, 0.0, 2.0);
+  o->simplifier.min_clearance_m = o->astar.min_clearance_m + 0.07;
+  p.readInRange("simplify_clearance_m", &o->simplifier.min_clearance_m, 0.0, 2.0);
+  if (o->simplifier.min_clearance_m < o->astar.min_clearance_m) {
+    p.fail("parameter '" + pnh.resolveName("simplify_clearance_m") +
+           "' must be >= min_clearance_m");
+  }
+  if (o->distance.max_distance_m < o->astar.min_clearance_m + o->astar.cost_band_m) {
+    p.fail("parameter '" + pnh.resolveName("max_distance_m") +
+           "' must be >= min_clearance_m + cost_band_m (distances are capped there)");
+  }
+  for (const std::string& e : {o->astar.validate(pnh.getNamespace() + "/"),
+                               o->distance.validate(pnh.getNamespace() + "/"),
+                               o->simplifier.validate(pnh.getNamespace() + "/")}) {
+    if (!e.empty()) p.fail(e);
+  }
+  if (!p.finish()) {
+    *error = p.error();
+    return false;
+  }
+  return true;
+}
+
+PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh,
+                         const PlannerNodeOptions& options)
+    : nh_(nh),
+      pnh_(pnh),
+      options_(options),
+      tf_listener_(tf_),
+      grid_(options.distance),
+      planner_(options.astar) {
+  plan_pub_ = nh_.advertise<nav_msgs::Path>("plan", 1, true);
+  status_pub_ = pnh_.advertise<mbot_msgs::NavStatus>("status", 5, true);
+  publishStatus("idle", "waiting for a goal", 0.0);
+  map_sub_ = nh_.subscribe("map", 1, &PlannerNode::onMap, this);
+  goal_sub_ = nh_.subscribe("move_base_simple/goal", 5, &PlannerNode::onGoal, this);
+  make_plan_srv_ = pnh_.advertiseService("make_plan", &PlannerNode::onMakePlan, this);
+  cancel_srv_ = pnh_.advertiseService("cancel", &PlannerNode::onCancel, this);
+}
+
+void PlannerNode::publishStatus(const std::string& state, const std::string& message,
+                                double length_m) {
+  mbot_msgs::NavStatus s = makeStatus(ros::Time::now(), state, message);
+  if (active_goal_) s.goal = *active_goal_;
+  s.distance_m = length_m;
+  status_pub_.publish(s);
+}
+
+void PlannerNode::publishStop() {
+  nav_msgs::Path empty;
+  empty.header.stamp = ros::Time::now();
+  empty.header.frame_id = options_.global_frame;
+  plan_pub_.publish(empty);
+}
+
+void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+  mbot::mapping::OccupancyMap map;
+  std::string error;
+  if (!toOccupancyMap(*msg, &map, &error)) {
+    ROS_ERROR_THROTTLE(5.0, "astar_planner: map ignored: %s", error.c_str());
+    return;
+  }
+  if (!msg->header.frame_id.empty() && msg->header.frame_id != options_.global_frame) {
+    ROS_ERROR_THROTTLE(5.0, "astar_planner: map ignored: its frame '%s' is not global_frame '%s'",
+                       msg->header.frame_id.c_str(), options_.global_frame.c_str());
+    return;
+  }
+  try {
+    grid_.setMap(map);
+  } catch (const std::invalid_argument& e) {
+    ROS_ERROR_THROTTLE(5.0, "astar_planner: map ignored: %s", e.what());
+    return;
+  }
+  planner_.setGrid(grid_);
+  have_map_ = true;
+  ++map_updates_;
+  if (active_goal_ && pathBlocked()) {
+    const geometry_msgs::PoseStamped goal = *active_goal_;
+    const PlanOutcome out = execute(goal, "replan");
+    if (out.ok) {
+      ROS_INFO("astar_planner: the map blocked the path; replanned (%.2f m)", out.length_m);
+    }
+  }
+}
+
+bool PlannerNode::pathBlocked() const {
+  for (const planning::Cell& c : active_cells_) {
+    if (!planning::isPassable(grid_, c.col, c.row, options_.astar.min_clearance_m)) return true;
+  }
+  return false;
+}
+
+bool PlannerNode::toGlobal(const geometry_msgs::PoseStamped& in, geometry_msgs::PoseStamped* out,
+                           std::string* error) const {
+  const std::string frame = in.header.frame_id.empty() ? options_.global_frame
+                                                        : in.header.frame_id;
+  if (frame == options_.global_frame) {
+    *out = in;
+    out->header.frame_id = frame;
+    return true;
+  }
+  try {
+    const geometry_msgs::TransformStamped t =
+        tf_.lookupTransform(options_.global_frame, frame, ros::Time(0));
+    tf2::doTransform(in, *out, t);
+    out->header.frame_id = options_.global_frame;
+    return true;
+  } catch (const tf2::TransformException& e) {
+    *error = "cannot transform the goal from '" + frame + "' to '" + options_.global_frame +
+             "': " + e.what();
+    return false;
+  }
+}
+
+PlanOutcome PlannerNode::plan(const geometry_msgs::PoseStamped& goal_in,
+                              const std::optional<geometry_msgs::PoseStamped>& start_in) {
+  PlanOutcome out;
+  out.path.header.frame_id = options_.global_frame;
+  out.path.header.stamp = ros::Time::now();
+  auto fail = [&out](const std::string& status, const std::string& message) {
+    out.ok = false;
+    out.status = status;
+    out.message = message;
+    return out;
+  };
+  if (!have_map_) return fail("no_map", "no map received on /map yet");
+
+  geometry_msgs::PoseStamped goal;
+  std::string error;
+  const auto& gp = goal_in.pose.position;
+  if (!std::isfinite(gp.x) || !std::isfinite(gp.y)) return fail("bad_goal", "goal is not finite");
+  if (!toGlobal(goal_in, &goal, &error)) return fail("bad_goal", error);
+
+  planning::WorldPoint start_w;
+  if (start_in) {
+    geometry_msgs::PoseStamped s;
+    const auto& sp = start_in->pose.position;
+    if (!std::isfinite(sp.x) || !std::isfinite(sp.y)) {
+      return fail("bad_goal", "start is not finite");
+    }
+    if (!toGlobal(*start_in, &s, &error)) return fail("no_pose", error);
+    start_w = {s.pose.position.x, s.pose.position.y};
+  } else {
+    mbot::geometry::Pose2D pose;
+    ros::Time stamp;
+    if (!lookupPose(tf_, options_.global_frame, options_.robot_frame, &pose, &stamp, &error)) {
+      return fail("no_pose", error);
+    }
+    start_w = {pose.x, pose.y};
+  }
+  const planning::WorldPoint goal_w{goal.pose.position.x, goal.pose.position.y};
+
+  // A robot inside the clearance band (not in a wall) starts from the nearest passable cell.
+  planning::Cell start_cell;
+  planning::Cell goal_cell;
+  const bool start_on = planner_.worldToCell(start_w, &start_cell);
+  const bool goal_on = planner_.worldToCell(goal_w, &goal_cell);
+  planning::Cell from = start_cell;
+  if (start_on && goal_on && !grid_.isObstacle(start_cell.col, start_cell.row)) {
+    planning::Cell escape;
+    if (planning::nearestPassableCell(grid_, start_cell, options_.start_escape_radius_m,
+                                      options_.astar.min_clearance_m, &escape)) {
+      from = escape;
+    }
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  // Off the map: the world-point overload reports which end and where.
+  const planning::PlanResult r =
+      start_on && goal_on ? planner_.plan(from, goal_cell) : planner_.plan(start_w, goal_w);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (!r.ok()) {
+    std::ostringstream m;
+    m << r.message << " (goal " << goal_w.x_m << ", " << goal_w.y_m << ")";
+    if (r.status == planning::PlanStatus::kGoalInObstacle) {
+      m << "; obstacle distance there " << grid_.distanceM(goal_cell.col, goal_cell.row)
+        << " m, clearance " << options_.astar.min_clearance_m << " m";
+    }
+    return fail(planning::toString(r.status), m.str());
+  }
+
+  std::vector<planning::WorldPoint> pts = planning::simplifyPath(r.cells, grid_,
+                                                                  options_.simplifier);
+  // Exact ends: the robot's own position first, the goal point last (the cells' centres are up
+  // to half a cell away from them).
+  if (pts.empty()) pts.push_back(goal_w);
+  if (from != start_cell || pts.size() == 1) {
+    pts.insert(pts.begin(), start_w);
+  } else {
+    pts.front() = start_w;
+  }
+  pts.back() = goal_w;
+
+  const bool heading = isUnitQuaternion(goal.pose.orientation);
+  for (size_t i = 0; i < pts.size(); ++i) {
+    geometry_msgs::PoseStamped p;
+    p.header = out.path.header;
+    p.pose.position.x = pts[i].x_m;
+    p.pose.position.y = pts[i].y_m;
+    if (i + 1 == pts.size()) {
+      // The goal's own orientation (or none: a zero quaternion says "any heading").
+      p.pose.orientation = heading ? goal.pose.orientation : geometry_msgs::Quaternion();
+      if (!heading) p.pose.orientation.w = 0.0;
+    } else {
+      p.pose.orientation = quaternionFromYaw(
+          std::atan2(pts[i + 1].y_m - pts[i].y_m, pts[i + 1].x_m - pts[i].x_m));
+    }
+    out.path.poses.push_back(p);
+  }
+  for (size_t i = 1; i < pts.size(); ++i) {
+    out.length_m += std::hypot(pts[i].x_m - pts[i - 1].x_m, pts[i].y_m - pts[i - 1].y_m);
+  }
+  out.cells = std::move(r.cells);
+  out.ok = true;
+  out.status = "ok";
+  std::ostringstream m;
+  m.precision(3);
+  m << "path of " << out.length_m << " m, " << out.path.poses.size() << " waypoints, "
+    << r.nodes_expanded << " nodes expanded in " << ms << " ms";
+  out.message = m.str();
+  return out;
+}
+
+PlanOutcome PlannerNode::execute(const geometry_msgs::PoseStamped& goal,
+                                 const std::string& source) {
+  PlanOutcome out = plan(goal, std::nullopt);
+  if (out.ok) {
+    geometry_msgs::PoseStamped g;
+    std::string error;
+    toGlobal(goal, &g, &error);
+    active_goal_ = g;
+    active_cells_ = out.cells;
+    plan_pub_.publish(out.path);
+    publishStatus(source == "replan" ? "replanned" : "ok", out.message, out.length_m);
+    ROS_INFO("astar_planner: %s goal (%.2f, %.2f): %s", source.c_str(), goal.pose.position.x,
+             goal.pose.position.y, out.message.c_str());
+  } else {
+    // A refused goal also stops the robot: it must not carry on to an older goal.
+    publishStatus(out.status, out.message, 0.0);
+    active_goal_.reset();
+    active_cells_.clear();
+    publishStop();
+    ROS_WARN("astar_planner: %s goal refused: %s: %s", source.c_str(), out.status.c_str(),
+             out.message.c_str());
+  }
+  return out;
+}
+
+void PlannerNode::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+  execute(*msg, "rviz/topic");
+}
+
+bool PlannerNode::onMakePlan(mbot_msgs::PlanPath::Request& req,
+                             mbot_msgs::PlanPath::Response& res) {
+  PlanOutcome out = req.execute
+                        ? execute(req.goal, "service")
+                        : plan(req.goal, req.use_start
+                                             ? std::optional<geometry_msgs::PoseStamped>(req.start)
+                                             : std::nullopt);
+  res.success = out.ok;
+  res.status = out.status;
+  res.message = out.message;
+  res.path = out.path;
+  res.length_m = out.length_m;
+  return true;
+}
+
+bool PlannerNode::onCancel(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  const bool had = active_goal_.has_value();
+  active_goal_.reset();
+  active_cells_.clear();
+  publishStop();
+  res.success = true;
+  res.message = had ? "goal cancelled, empty /plan published" : "no active goal; empty /plan published";
+  publishStatus("cancelled", res.message, 0.0);
+  ROS_INFO("astar_planner: %s", res.message.c_str());
+  return true;
+}
+
+}  // namespace mbot_navigation

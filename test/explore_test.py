@@ -1,0 +1,32 @@
+#!/usr/bin/python3
+"""Exploration of the maze (explore.test): waits for mission_report's summary and checks it:
+explored to the end (frontier_explorer done), at least 95 % of the reachable free space known,
+no collision, the robot back within 0.05 m of its start, the map saved as PGM + YAML and the PNG
+drawn. Prints the summary."""
+import json
+import os
+import unittest
+
+import rospy
+import rostest
+from std_msgs.msg import String
+
+
+class ExploreTest(unittest.TestCase):
+    def test_exploration_completes(self):
+        rospy.init_node('explore_test')
+        msg = rospy.wait_for_message('mission_report/summary', String, timeout=850.0)
+        r = json.loads(msg.data)
+        print('exploration summary: %s' % json.dumps(r, sort_keys=True))
+        self.assertEqual(r['outcome'], 'done', r.get('message'))
+        self.assertGreaterEqual(r['reachable_known_fraction'], 0.95)
+        self.assertEqual(r['collisions'], 0)
+        self.assertLess(r['home_error_m'], 0.05)
+        self.assertLess(r['final_pose_error_m'], 0.05)
+        self.assertTrue(r['map_file'] and os.path.exists(r['map_file']), r['map_file'])
+        self.assertTrue(os.path.exists(os.path.splitext(r['map_file'])[0] + '.pgm'))
+        self.assertTrue(r['png_file'] and os.path.getsize(r['png_file']) > 10000)
+
+
+if __name__ == '__main__':
+    rostest.rosrun('mbot_bringup', 'explore', ExploreTest)

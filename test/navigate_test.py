@@ -1,0 +1,156 @@
+#!/usr/bin/python3
+"""Goal clicking (navigate.test): goals on /move_base_simple/goal, as rviz sends them.
+
+- A goal across the maze is reached: the ground-truth position ends within 0.05 m of it, the
+  heading within 0.1 rad of the clicked arrow, with no collision. Prints the time taken.
+- A goal inside a wall is refused: astar_planner/status says goal_in_obstacle, the robot stays.
+- A goal off the map is refused with goal_off_map.
+- Cancelling (astar_planner/cancel) while the robot drives stops it: /cmd_vel goes to zero and
+  the robot stands still.
+"""
+import math
+import threading
+import unittest
+
+import rospy
+import rostest
+from geometry_msgs.msg import PoseStamped, Twist
+from mbot_msgs.msg import NavStatus
+from nav_msgs.msg import Odometry
+from std_msgs.msg import UInt32
+from std_srvs.srv import Trigger
+
+
+def yaw_of(q):
+    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+
+
+class NavigateTest(unittest.TestCase):
+    def setUp(self):
+        rospy.init_node('navigate_test')
+        self.lock = threading.Lock()
+        self.truth = None
+        self.collisions = 0
+        self.planner = None
+        self.controller = None
+        self.cmd = None
+        rospy.Subscriber('mbot_sim/ground_truth', Odometry, self.on_truth)
+        rospy.Subscriber('mbot_sim/collisions', UInt32, self.on_collisions)
+        rospy.Subscriber('astar_planner/status', NavStatus, self.on_planner)
+        rospy.Subscriber('motion_controller/status', NavStatus, self.on_controller)
+        rospy.Subscriber('cmd_vel', Twist, self.on_cmd)
+        self.goal_pub = rospy.Publisher('move_base_simple/goal', PoseStamped, queue_size=1,
+                                        latch=False)
+
+    def on_truth(self, msg):
+        with self.lock:
+            self.truth = msg
+
+    def on_collisions(self, msg):
+        self.collisions = msg.data
+
+    def on_planner(self, msg):
+        self.planner = msg
+
+    def on_controller(self, msg):
+        self.controller = msg
+
+    def on_cmd(self, msg):
+        self.cmd = (rospy.get_time(), msg)
+
+    def wait_for(self, cond, limit_s, what):
+        end = rospy.get_time() + limit_s
+        while not rospy.is_shutdown() and rospy.get_time() < end:
+            if cond():
+                return
+            rospy.sleep(0.05)
+        self.fail('timed out after %.0f s sim time waiting for %s' % (limit_s, what))
+
+    def click(self, x, y, yaw):
+        """What rviz's SetGoal tool publishes: the fixed frame, now, z = 0, a yaw quaternion."""
+        g = PoseStamped()
+        g.header.frame_id = 'map'
+        g.header.stamp = rospy.Time.now()
+        g.pose.position.x, g.pose.position.y = x, y
+        g.pose.orientation.z, g.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        sent = rospy.Time.now()
+        self.goal_pub.publish(g)
+        return sent
+
+    def position(self):
+        with self.lock:
+            p = self.truth.pose.pose
+        return p.position.x, p.position.y, yaw_of(p.orientation)
+
+    def speed(self):
+        with self.lock:
+            t = self.truth.twist.twist
+        return abs(t.linear.x) + abs(t.angular.z)
+
+    def planner_state_after(self, sent):
+        p = self.planner
+        return p.state if p is not None and p.header.stamp >= sent else None
+
+    def test_goals(self):
+        while rospy.get_time() == 0.0:
+            rospy.sleep(0.1)
+        self.wait_for(lambda: self.truth is not None and self.planner is not None and
+                      self.controller is not None, 30.0, 'the simulator and the nodes')
+        rospy.sleep(3.0)  # localization settles on the start pose
+        while self.goal_pub.get_num_connections() == 0:
+            rospy.sleep(0.1)
+
+        # 1. A goal in a wall (the wall between maze cells (0, 0) and (1, 0) at x = 0.3).
+        x0, y0, _ = self.position()
+        sent = self.click(0.3, 0.0, 0.0)
+        self.wait_for(lambda: self.planner_state_after(sent) is not None, 5.0, 'a planner status')
+        self.assertEqual(self.planner.state, 'goal_in_obstacle', self.planner.message)
+        rospy.sleep(1.0)
+        x, y, _ = self.position()
+        self.assertLess(math.hypot(x - x0, y - y0), 0.02, 'the robot moved after a refused goal')
+
+        # 2. Off the map.
+        sent = self.click(20.0, 0.0, 0.0)
+        self.wait_for(lambda: self.planner_state_after(sent) is not None, 5.0, 'a planner status')
+        self.assertEqual(self.planner.state, 'goal_off_map', self.planner.message)
+
+        # 3. Across the maze: the centre of the far (north-east) cell, arrow pointing west.
+        gx, gy, gyaw = 3.0, 2.4, math.pi
+        t0 = rospy.get_time()
+        sent = self.click(gx, gy, gyaw)
+        self.wait_for(lambda: self.planner_state_after(sent) is not None, 5.0, 'a planner status')
+        self.assertEqual(self.planner.state, 'ok', self.planner.message)
+        plan_m = self.planner.distance_m
+        self.wait_for(lambda: self.controller.state == 'goal_reached' and
+                      self.controller.header.stamp >= sent, 150.0, 'the goal to be reached')
+        rospy.sleep(1.0)
+        x, y, yaw = self.position()
+        err = math.hypot(x - gx, y - gy)
+        yaw_err = abs(math.atan2(math.sin(yaw - gyaw), math.cos(yaw - gyaw)))
+        print('goal (%.1f, %.1f): reached in %.1f s sim time along a %.2f m plan, position error '
+              '%.3f m, heading error %.3f rad, %d collisions'
+              % (gx, gy, rospy.get_time() - t0, plan_m, err, yaw_err, self.collisions))
+        self.assertLess(err, 0.05)
+        self.assertLess(yaw_err, 0.1)
+        self.assertEqual(self.collisions, 0)
+
+        # 4. Cancel while driving back to the start: the robot stops and stays.
+        self.click(0.0, 0.0, 0.0)
+        self.wait_for(lambda: self.speed() > 0.15, 30.0, 'the robot to drive')
+        cancel = rospy.ServiceProxy('astar_planner/cancel', Trigger)
+        self.assertTrue(cancel().success)
+        cancelled = rospy.get_time()
+        self.wait_for(lambda: self.cmd is not None and self.cmd[0] >= cancelled and
+                      self.cmd[1].linear.x == 0.0 and self.cmd[1].angular.z == 0.0, 2.0,
+                      'a zero /cmd_vel after the cancel')
+        self.wait_for(lambda: self.speed() < 0.01, 3.0, 'the robot to stand still')
+        x1, y1, _ = self.position()
+        rospy.sleep(3.0)
+        x2, y2, _ = self.position()
+        self.assertLess(math.hypot(x2 - x1, y2 - y1), 0.01, 'the robot moved after the cancel')
+        self.assertEqual(self.controller.state, 'cancelled')
+        self.assertEqual(self.collisions, 0)
+
+
+if __name__ == '__main__':
+    rostest.rosrun('mbot_bringup', 'navigate', NavigateTest)
