@@ -1,10 +1,12 @@
 #!/usr/bin/python3
-"""Goal clicking (navigate.test): goals on /move_base_simple/goal, as rviz sends them.
+"""Goal clicking (navigate.test): goals on /move_base_simple/goal, as rviz sends them, on the
+map SLAM builds from the start cell of the maze (it sees north up the first corridor).
 
-- A goal across the maze is reached: the ground-truth position ends within 0.05 m of it, the
-  heading within 0.1 rad of the clicked arrow, with no collision. Prints the time taken.
 - A goal inside a wall is refused: astar_planner/status says goal_in_obstacle, the robot stays.
-- A goal off the map is refused with goal_off_map.
+- A goal off the map is refused with goal_off_map; one in space not mapped yet (the far corner
+  of the maze) with goal_in_obstacle (unknown_is_obstacle), its message saying so.
+- A goal in the seen corridor is reached: the ground-truth position ends within 0.05 m of it,
+  the heading within 0.1 rad of the clicked arrow, with no collision. Prints the time taken.
 - Cancelling (astar_planner/cancel) while the robot drives stops it: /cmd_vel goes to zero and
   the robot stands still.
 """
@@ -14,7 +16,7 @@ import unittest
 
 import rospy
 import rostest
-from geometry_msgs.msg import PoseStamped, Twist
+from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped, Twist
 from mbot_msgs.msg import NavStatus
 from nav_msgs.msg import Odometry
 from std_msgs.msg import UInt32
@@ -39,6 +41,9 @@ class NavigateTest(unittest.TestCase):
         rospy.Subscriber('astar_planner/status', NavStatus, self.on_planner)
         rospy.Subscriber('motion_controller/status', NavStatus, self.on_controller)
         rospy.Subscriber('cmd_vel', Twist, self.on_cmd)
+        self.slam = None
+        rospy.Subscriber('slam/pose', PoseWithCovarianceStamped,
+                         lambda m: setattr(self, 'slam', m.pose.pose.position))
         self.goal_pub = rospy.Publisher('move_base_simple/goal', PoseStamped, queue_size=1,
                                         latch=False)
 
@@ -87,9 +92,13 @@ class NavigateTest(unittest.TestCase):
             t = self.truth.twist.twist
         return abs(t.linear.x) + abs(t.angular.z)
 
-    def planner_state_after(self, sent):
+    def planner_state_after(self, sent, x, y):
+        """The planner's state about the goal (x, y) clicked at `sent`, or None yet."""
         p = self.planner
-        return p.state if p is not None and p.header.stamp >= sent else None
+        if p is None or p.header.stamp < sent:
+            return None
+        g = p.goal.pose.position
+        return p.state if math.hypot(g.x - x, g.y - y) < 1e-6 else None
 
     def test_goals(self):
         while rospy.get_time() == 0.0:
@@ -103,7 +112,8 @@ class NavigateTest(unittest.TestCase):
         # 1. A goal in a wall (the wall between maze cells (0, 0) and (1, 0) at x = 0.3).
         x0, y0, _ = self.position()
         sent = self.click(0.3, 0.0, 0.0)
-        self.wait_for(lambda: self.planner_state_after(sent) is not None, 5.0, 'a planner status')
+        self.wait_for(lambda: self.planner_state_after(sent, 0.3, 0.0) is not None, 5.0,
+                      'a planner status')
         self.assertEqual(self.planner.state, 'goal_in_obstacle', self.planner.message)
         rospy.sleep(1.0)
         x, y, _ = self.position()
@@ -111,32 +121,42 @@ class NavigateTest(unittest.TestCase):
 
         # 2. Off the map.
         sent = self.click(20.0, 0.0, 0.0)
-        self.wait_for(lambda: self.planner_state_after(sent) is not None, 5.0, 'a planner status')
+        self.wait_for(lambda: self.planner_state_after(sent, 20.0, 0.0) is not None, 5.0,
+                      'a planner status')
         self.assertEqual(self.planner.state, 'goal_off_map', self.planner.message)
 
-        # 3. Across the maze: the centre of the far (north-east) cell, arrow pointing west.
-        gx, gy, gyaw = 3.0, 2.4, math.pi
+        # 3. The far (north-east) cell: not seen yet.
+        sent = self.click(3.0, 2.4, 0.0)
+        self.wait_for(lambda: self.planner_state_after(sent, 3.0, 2.4) is not None, 5.0,
+                      'a planner status')
+        self.assertEqual(self.planner.state, 'goal_in_obstacle', self.planner.message)
+        self.assertIn('unknown', self.planner.message)
+
+        # 4. Up the corridor: the centre of maze cell (0, 2), arrow pointing east (its opening).
+        gx, gy, gyaw = 0.0, 1.2, 0.0
         t0 = rospy.get_time()
         sent = self.click(gx, gy, gyaw)
-        self.wait_for(lambda: self.planner_state_after(sent) is not None, 5.0, 'a planner status')
+        self.wait_for(lambda: self.planner_state_after(sent, gx, gy) is not None, 5.0,
+                      'a planner status')
         self.assertEqual(self.planner.state, 'ok', self.planner.message)
         plan_m = self.planner.distance_m
         self.wait_for(lambda: self.controller.state == 'goal_reached' and
-                      self.controller.header.stamp >= sent, 150.0, 'the goal to be reached')
+                      self.controller.header.stamp >= sent, 60.0, 'the goal to be reached')
         rospy.sleep(1.0)
         x, y, yaw = self.position()
         err = math.hypot(x - gx, y - gy)
         yaw_err = abs(math.atan2(math.sin(yaw - gyaw), math.cos(yaw - gyaw)))
+        slam_err = math.hypot(self.slam.x - x, self.slam.y - y)
         print('goal (%.1f, %.1f): reached in %.1f s sim time along a %.2f m plan, position error '
-              '%.3f m, heading error %.3f rad, %d collisions'
-              % (gx, gy, rospy.get_time() - t0, plan_m, err, yaw_err, self.collisions))
+              '%.3f m (localization error %.3f m), heading error %.3f rad, %d collisions'
+              % (gx, gy, rospy.get_time() - t0, plan_m, err, slam_err, yaw_err, self.collisions))
         self.assertLess(err, 0.05)
         self.assertLess(yaw_err, 0.1)
         self.assertEqual(self.collisions, 0)
 
-        # 4. Cancel while driving back to the start: the robot stops and stays.
+        # 5. Cancel while driving back to the start: the robot stops and stays.
         self.click(0.0, 0.0, 0.0)
-        self.wait_for(lambda: self.speed() > 0.15, 30.0, 'the robot to drive')
+        self.wait_for(lambda: self.speed() > 0.2, 30.0, 'the robot to drive')
         cancel = rospy.ServiceProxy('astar_planner/cancel', Trigger)
         self.assertTrue(cancel().success)
         cancelled = rospy.get_time()

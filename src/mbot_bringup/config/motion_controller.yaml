@@ -15,7 +15,7 @@ max_angular_speed_rad_s: 2.0
 max_linear_accel_m_s2: 0.5
 max_angular_accel_rad_s2: 4.0
 waypoint_tolerance_m: 0.10
-goal_position_tolerance_m: 0.02
-goal_heading_tolerance_rad: 0.05
+goal_position_tolerance_m: 0.01
+goal_heading_tolerance_rad: 0.03
 turn_in_place_enter_rad: 0.87
 turn_in_place_exit_rad: 0.17

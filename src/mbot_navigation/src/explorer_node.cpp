@@ -106,7 +106,7 @@ bool ExplorerNode::isOurGoal(const mbot_msgs::NavStatus& s) const {
 
 void ExplorerNode::onPlannerStatus(const mbot_msgs::NavStatus::ConstPtr& msg) {
   static const std::set<std::string> kOk = {"idle", "ok", "replanned", "cancelled"};
-  if (!goal_sent_ || msg->header.stamp < goal_sent_at_) return;
+  if (!isOurGoal(*msg)) return;
   if (kOk.count(msg->state) == 0) {
     // The planner dropped the active goal (the map blocked it and no new path exists).
     feedback_ = nav::GoalFeedback::kFailed;

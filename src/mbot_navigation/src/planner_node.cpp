@@ -62,7 +62,7 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh,
       planner_(options.astar) {
   plan_pub_ = nh_.advertise<nav_msgs::Path>("plan", 1, true);
   status_pub_ = pnh_.advertise<mbot_msgs::NavStatus>("status", 5, true);
-  publishStatus("idle", "waiting for a goal", 0.0);
+  publishStatus("idle", "waiting for a goal", 0.0, nullptr);
   map_sub_ = nh_.subscribe("map", 1, &PlannerNode::onMap, this);
   goal_sub_ = nh_.subscribe("move_base_simple/goal", 5, &PlannerNode::onGoal, this);
   make_plan_srv_ = pnh_.advertiseService("make_plan", &PlannerNode::onMakePlan, this);
@@ -70,9 +70,9 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh,
 }
 
 void PlannerNode::publishStatus(const std::string& state, const std::string& message,
-                                double length_m) {
+                                double length_m, const geometry_msgs::PoseStamped* goal) {
   mbot_msgs::NavStatus s = makeStatus(ros::Time::now(), state, message);
-  if (active_goal_) s.goal = *active_goal_;
+  if (goal) s.goal = *goal;
   s.distance_m = length_m;
   status_pub_.publish(s);
 }
@@ -103,6 +103,7 @@ void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
     return;
   }
   planner_.setGrid(grid_);
+  map_ = std::move(map);
   have_map_ = true;
   ++map_updates_;
   if (active_goal_ && pathBlocked()) {
@@ -205,8 +206,14 @@ PlanOutcome PlannerNode::plan(const geometry_msgs::PoseStamped& goal_in,
     std::ostringstream m;
     m << r.message << " (goal " << goal_w.x_m << ", " << goal_w.y_m << ")";
     if (r.status == planning::PlanStatus::kGoalInObstacle) {
-      m << "; obstacle distance there " << grid_.distanceM(goal_cell.col, goal_cell.row)
-        << " m, clearance " << options_.astar.min_clearance_m << " m";
+      const int value = map_.at(goal_cell.col, goal_cell.row);
+      if (value < 0) {
+        m << "; the goal cell is unknown (not mapped yet; unknown_is_obstacle is "
+          << (options_.distance.unknown_is_obstacle ? "true" : "false") << ")";
+      } else {
+        m << "; obstacle distance there " << grid_.distanceM(goal_cell.col, goal_cell.row)
+          << " m, clearance " << options_.astar.min_clearance_m << " m";
+      }
     }
     return fail(planning::toString(r.status), m.str());
   }
@@ -263,12 +270,12 @@ PlanOutcome PlannerNode::execute(const geometry_msgs::PoseStamped& goal,
     active_goal_ = g;
     active_cells_ = out.cells;
     plan_pub_.publish(out.path);
-    publishStatus(source == "replan" ? "replanned" : "ok", out.message, out.length_m);
+    publishStatus(source == "replan" ? "replanned" : "ok", out.message, out.length_m, &g);
     ROS_INFO("astar_planner: %s goal (%.2f, %.2f): %s", source.c_str(), goal.pose.position.x,
              goal.pose.position.y, out.message.c_str());
   } else {
     // A refused goal also stops the robot: it must not carry on to an older goal.
-    publishStatus(out.status, out.message, 0.0);
+    publishStatus(out.status, out.message, 0.0, &goal);
     active_goal_.reset();
     active_cells_.clear();
     publishStop();
@@ -298,13 +305,14 @@ bool PlannerNode::onMakePlan(mbot_msgs::PlanPath::Request& req,
 }
 
 bool PlannerNode::onCancel(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-  const bool had = active_goal_.has_value();
+  const std::optional<geometry_msgs::PoseStamped> had = active_goal_;
   active_goal_.reset();
   active_cells_.clear();
   publishStop();
   res.success = true;
-  res.message = had ? "goal cancelled, empty /plan published" : "no active goal; empty /plan published";
-  publishStatus("cancelled", res.message, 0.0);
+  res.message = had ? "goal cancelled, empty /plan published"
+                    : "no active goal; empty /plan published";
+  publishStatus("cancelled", res.message, 0.0, had ? &*had : nullptr);
   ROS_INFO("astar_planner: %s", res.message.c_str());
   return true;
 }

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "mbot_core/mapping/occupancy_map.h"
 #include "mbot_core/planning/astar_planner.h"
 #include "mbot_core/planning/obstacle_distance_grid.h"
 #include "mbot_core/planning/path_simplifier.h"
@@ -73,7 +74,9 @@ class PlannerNode {
   // Makes `goal` the active goal: plans, publishes /plan (empty on failure) and the status.
   PlanOutcome execute(const geometry_msgs::PoseStamped& goal, const std::string& source);
   bool pathBlocked() const;
-  void publishStatus(const std::string& state, const std::string& message, double length_m);
+  // `goal`: the goal the status is about (the requested one, also when refused), or none.
+  void publishStatus(const std::string& state, const std::string& message, double length_m,
+                     const geometry_msgs::PoseStamped* goal);
   void publishStop();
   bool toGlobal(const geometry_msgs::PoseStamped& in, geometry_msgs::PoseStamped* out,
                 std::string* error) const;
@@ -90,6 +93,7 @@ class PlannerNode {
   ros::ServiceServer make_plan_srv_;
   ros::ServiceServer cancel_srv_;
 
+  mbot::mapping::OccupancyMap map_;  // the last map taken (for messages)
   mbot::planning::ObstacleDistanceGrid grid_;
   mbot::planning::AStarPlanner planner_;
   bool have_map_ = false;
