@@ -65,5 +65,6 @@ interpolate: true           # bilinear between cell centres (false: the cell's v
 # Mapping (seed II-B-1): log odds added per ray.
 l_occ: 3.5
 l_free: -1.0
+protect_log_odds: 6.0        # rays no longer clear cells above this (confirmed walls; 0 = off)
 map_update_min_dist_m: 0.0  # slam: map a scan only after this much motion (0 = every scan)
 map_update_min_angle_rad: 0.0

@@ -298,3 +298,58 @@ TEST(MappingMapper, IntegrateRaysAgreesWithIntegrateScan) {
 
 }  // namespace
 }  // namespace mbot::mapping
+
+namespace mbot::mapping {
+namespace {
+
+// A laser at the centre of cell (0, 2) looking along +x; a wall cell at (2, 2) seen once.
+TEST(MappingMapper, NoReturnRayStopsBeforeAKnownWall) {
+  LogOddsGrid grid = grid5x5();
+  Mapper mapper(mapperOptions());
+  const geometry::Pose2D laser{0.5, 2.5, 0.0};
+  mapper.integrateScan(laser, {2.0f}, 0.0, 0.0, kRangeMin, kRangeMax, &grid);  // hit in (2, 2)
+  ASSERT_FLOAT_EQ(grid.at(2, 2), 3.5f);
+  // Dropouts (+inf) along the same bearing: they clear up to the wall, never the wall itself or
+  // the unknown cell behind it (max_range 3 m would reach cell (3, 2)).
+  for (int i = 0; i < 10; ++i) {
+    mapper.integrateScan(laser, {kInf}, 0.0, 0.0, kRangeMin, kRangeMax, &grid);
+  }
+  EXPECT_FLOAT_EQ(grid.at(2, 2), 3.5f);
+  EXPECT_FALSE(grid.observed(3, 2));
+  EXPECT_FLOAT_EQ(grid.at(1, 2), -10.0f);  // -1 from the hit, -10 more, clamped at -10
+  EXPECT_FLOAT_EQ(grid.at(0, 2), -10.0f);
+  // Without the wall the same rays clear through to the end cell.
+  LogOddsGrid open = grid5x5();
+  mapper.integrateScan(laser, {kInf}, 0.0, 0.0, kRangeMin, kRangeMax, &open);
+  EXPECT_FLOAT_EQ(open.at(3, 2), -1.0f);
+}
+
+TEST(MappingMapper, ProtectedWallCellsSurviveGrazingHitRays) {
+  MapperOptions o = mapperOptions();
+  o.max_range_m = 5.0;
+  o.protect_log_odds = 5.0f;
+  MapperOptions off = o;
+  off.protect_log_odds = 0.0f;
+  MapperOptions bad = o;
+  bad.protect_log_odds = -1.0f;
+  EXPECT_NE(bad.validate().find("protect_log_odds"), std::string::npos);
+  for (const bool protect : {true, false}) {
+    LogOddsGrid grid = grid5x5();
+    Mapper mapper(protect ? o : off);
+    const geometry::Pose2D laser{0.5, 2.5, 0.0};
+    // Two hits make (2, 2) a confirmed wall (7 > 5).
+    for (int i = 0; i < 2; ++i) {
+      mapper.integrateScan(laser, {2.0f}, 0.0, 0.0, kRangeMin, kRangeMax, &grid);
+    }
+    // Rays that pass through (2, 2) and end beyond it (a wall thinner than a cell, seen at a
+    // grazing angle from the next pose) would erode it by l_free each.
+    for (int i = 0; i < 5; ++i) {
+      mapper.integrateScan(laser, {3.0f}, 0.0, 0.0, kRangeMin, kRangeMax, &grid);
+    }
+    EXPECT_FLOAT_EQ(grid.at(2, 2), protect ? 7.0f : 2.0f) << protect;
+    EXPECT_FLOAT_EQ(grid.at(1, 2), -7.0f);  // free cells are cleared either way
+  }
+}
+
+}  // namespace
+}  // namespace mbot::mapping

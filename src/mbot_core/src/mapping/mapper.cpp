@@ -17,6 +17,9 @@ std::string MapperOptions::validate(const std::string& prefix) const {
   if (!std::isfinite(min_range_m) || min_range_m < 0.0 || min_range_m >= max_range_m) {
     return prefix + "min_range_m must be in [0, max_range_m)";
   }
+  if (!std::isfinite(protect_log_odds) || protect_log_odds < 0.0f) {
+    return prefix + "protect_log_odds must be finite and >= 0 (0 = off)";
+  }
   return "";
 }
 
@@ -126,8 +129,15 @@ void Mapper::traceRay(int origin_col, int origin_row, int end_col, int end_row, 
   // update() ignores out-of-grid cells, which clips the ray. The line is at most
   // max_range_m / resolution cells long, so walking its off-grid part is cheap.
   const size_t n_free = hit ? ray_cells_.size() - 1 : ray_cells_.size();
+  const float occupied = grid->options().occupied_threshold;
+  const bool protect = options_.protect_log_odds > 0.0f;
   for (size_t k = 0; k < n_free; ++k) {
-    grid->update(ray_cells_[k].first, ray_cells_[k].second, options_.l_free);
+    const int col = ray_cells_[k].first;
+    const int row = ray_cells_[k].second;
+    const float l = grid->at(col, row);
+    if (!hit && k > 0 && grid->observed(col, row) && l > occupied) break;
+    if (protect && l >= options_.protect_log_odds) continue;
+    grid->update(col, row, options_.l_free);
   }
   if (hit) grid->update(end_col, end_row, options_.l_occ);
 }

@@ -19,6 +19,11 @@ struct MapperOptions {
   double max_range_m = 5.0;
   // Returns below max(min_range_m, scan range_min) are dropped (robot body, lidar self-hits).
   double min_range_m = 0.0;
+  // Free-space updates skip cells whose log odds are >= this (confirmed walls): rays that graze
+  // a one-cell wall, or cross it through a corner, cannot erode it. 0 = off; else it must be
+  // above the grid's occupied threshold. (A protected cell is never cleared again: fine for
+  // static worlds, keep it off where obstacles move.)
+  float protect_log_odds = 0.0f;
 
   // Empty when valid, else a message naming the first bad field (prefix + field name).
   std::string validate(const std::string& prefix = "") const;
@@ -46,7 +51,10 @@ class Mapper {
   //  - hit (finite, >= min range, < range_max and <= max_range_m): the Bresenham cells from the
   //    laser's cell to the end cell get l_free, the end cell gets l_occ instead;
   //  - no return (+inf, >= range_max, or > max_range_m): the cells up to the point at
-  //    min(max_range_m, range_max), that end cell included, get l_free; nothing is occupied;
+  //    min(max_range_m, range_max), that end cell included, get l_free; nothing is occupied.
+  //    The ray stops before the first occupied cell (log odds > the grid's threshold) after the
+  //    laser's own: an invalid sample (RPLidar dropouts come as +inf) must not see through or
+  //    erase a known wall;
   //  - NaN, -inf or below max(range_min, min_range_m): skipped.
   // Cells outside the grid are ignored (rays are clipped, the laser may be off the map). A
   // non-finite pose or angle, or a null grid, rejects the whole scan (all rays skipped).
