@@ -178,6 +178,13 @@ class MissionReport:
             ax.imshow(img, cmap='gray', vmin=0, vmax=1, origin='lower', interpolation='nearest',
                       extent=[x0, x0 + info.width * info.resolution,
                               y0, y0 + info.height * info.resolution])
+            # Zoom to the walls found and the path driven (stray free rays do not count).
+            rows, cols = np.nonzero(data >= 50)
+            xs = list(x0 + (cols + 0.5) * info.resolution) + [t[1] for t in self.truth]
+            ys = list(y0 + (rows + 0.5) * info.resolution) + [t[2] for t in self.truth]
+            if xs:
+                ax.set_xlim(min(xs) - 0.3, max(xs) + 0.3)
+                ax.set_ylim(min(ys) - 0.3, max(ys) + 0.3)
         if self.truth:
             t = np.array(self.truth)
             ax.plot(t[:, 1], t[:, 2], '-', color='tab:green', lw=1.5, label='ground truth')
