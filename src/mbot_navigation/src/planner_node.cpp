@@ -236,13 +236,14 @@ PlanOutcome PlannerNode::plan(const geometry_msgs::PoseStamped& goal_in,
     p.header = out.path.header;
     p.pose.position.x = pts[i].x_m;
     p.pose.position.y = pts[i].y_m;
-    if (i + 1 == pts.size()) {
-      // The goal's own orientation (or none: a zero quaternion says "any heading").
-      p.pose.orientation = heading ? goal.pose.orientation : geometry_msgs::Quaternion();
-      if (!heading) p.pose.orientation.w = 0.0;
+    if (i + 1 == pts.size() && heading) {
+      p.pose.orientation = goal.pose.orientation;  // the clicked arrow
     } else {
+      // Along the path; the last pose of a goal without a heading keeps the final segment's
+      // direction (the robot arrives facing it and needs no turn; rviz needs a unit quaternion).
+      const size_t a = i + 1 < pts.size() ? i : i - 1;
       p.pose.orientation = quaternionFromYaw(
-          std::atan2(pts[i + 1].y_m - pts[i].y_m, pts[i + 1].x_m - pts[i].x_m));
+          std::atan2(pts[a + 1].y_m - pts[a].y_m, pts[a + 1].x_m - pts[a].x_m));
     }
     out.path.poses.push_back(p);
   }
