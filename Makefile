@@ -17,11 +17,12 @@ build: deps
 	@$(CATKIN) -j$(JOBS) > build.log 2>&1 || { tail -50 build.log; echo "build failed: see build.log"; exit 1; }
 	@echo "build: ok (log in build.log)"
 
-# The main job: the simulated MBot drives the seed's 1 m square four times and prints its
-# odometry error against the simulator's ground truth. rviz opens when there is a display.
+# The main job: the simulated MBot explores the maze from nothing (SLAM, A*, motion controller,
+# frontier explorer), returns home, saves the map and a PNG, and prints a one-line summary.
+# rviz opens when there is a display.
 HEADLESS := $(if $(DISPLAY),false,true)
 run: build
-	$(DEVEL) roslaunch mbot_bringup demo.launch headless:=$(HEADLESS) $(ARGS)
+	$(DEVEL) roslaunch mbot_bringup explore.launch headless:=$(HEADLESS) $(ARGS)
 
 # On a real MBot: driver, odometry, robot model and the lidar.
 robot: build
