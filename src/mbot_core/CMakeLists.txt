@@ -32,6 +32,16 @@ if(benchmark_FOUND AND MBOT_CORE_BENCHMARKS)
   endforeach()
 endif()
 
+# Command-line tools (one executable per tools/*.cpp, e.g. movingai_runner, planner_grids):
+# built with the library into devel/lib/mbot_core/, never run as tests.
+file(GLOB MBOT_CORE_TOOLS CONFIGURE_DEPENDS tools/*.cpp)
+foreach(tool_src ${MBOT_CORE_TOOLS})
+  get_filename_component(tool_name ${tool_src} NAME_WE)
+  add_executable(${tool_name} ${tool_src})
+  target_link_libraries(${tool_name} mbot_core)
+  target_compile_options(${tool_name} PRIVATE -Wall -Wextra -Werror)
+endforeach()
+
 install(TARGETS mbot_core ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/mbot_core/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/mbot_core)

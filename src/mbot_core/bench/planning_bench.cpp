@@ -5,15 +5,15 @@
 //   planning_bench --benchmark_min_time=0.5
 #include <benchmark/benchmark.h>
 
-#include <fstream>
+#include <algorithm>
 #include <random>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "mbot_core/mapping/occupancy_map.h"
 #include "mbot_core/planning/astar_planner.h"
+#include "mbot_core/planning/movingai.h"
 #include "mbot_core/planning/obstacle_distance_grid.h"
 #include "mbot_core/planning/path_simplifier.h"
 
@@ -170,52 +170,27 @@ void BM_DistanceGrid(benchmark::State& state) {
 }
 BENCHMARK(BM_DistanceGrid)->Unit(benchmark::kMicrosecond);
 
-// Moving AI maze512-4-0, pure-grid mode: scenario `range(0)` of the .scen file.
-bool loadMovingAi(OccupancyMap* map, std::vector<std::pair<Cell, Cell>>* scen) {
+// Moving AI maze512-4-0 (pure-grid mode) from ../shared/datasets, beside the project root.
+bool loadMovingAi(OccupancyMap* map, std::vector<std::pair<Cell, Cell>>* scen, std::string* error) {
   std::string path = __FILE__;
   for (int up = 0; up < 4; ++up) path = path.substr(0, path.find_last_of('/'));
   const std::string file = path + "/../shared/datasets/movingai/mazes/maze512-4-0.map";
-  std::ifstream in(file);
-  if (!in) return false;
-  std::string word;
-  int w = 0;
-  int h = 0;
-  while (in >> word && word != "map") {
-    if (word == "height") in >> h;
-    if (word == "width") in >> w;
+  std::vector<mbot::planning::MovingAiScenario> all;
+  if (!mbot::planning::loadMovingAiMap(file, map, error) ||
+      !mbot::planning::loadMovingAiScenarios(file + ".scen", &all, error)) {
+    return false;
   }
-  map->width = w;
-  map->height = h;
-  map->resolution_m = 1.0;
-  map->cells.assign(static_cast<size_t>(w) * h, mbot::mapping::kOccupiedCell);
-  std::string line;
-  std::getline(in, line);
-  for (int y = 0; y < h && std::getline(in, line); ++y) {
-    for (int x = 0; x < w && x < static_cast<int>(line.size()); ++x) {
-      const char c = line[x];
-      if (c == '.' || c == 'G' || c == 'S') map->cells[y * w + x] = mbot::mapping::kFreeCell;
-    }
-  }
-  std::ifstream sin(file + ".scen");
-  std::getline(sin, line);
-  while (std::getline(sin, line)) {
-    std::istringstream ss(line);
-    std::string name;
-    int b = 0;
-    int mw = 0;
-    int mh = 0;
-    Cell s;
-    Cell g;
-    if (ss >> b >> name >> mw >> mh >> s.col >> s.row >> g.col >> g.row) scen->push_back({s, g});
-  }
+  for (const auto& s : all) scen->push_back({s.start, s.goal});
+  if (scen->empty()) *error = file + ".scen: no scenarios";
   return !scen->empty();
 }
 
 void BM_MovingAiMaze(benchmark::State& state) {
   OccupancyMap m;
   std::vector<std::pair<Cell, Cell>> scen;
-  if (!loadMovingAi(&m, &scen)) {
-    state.SkipWithError("../shared/datasets/movingai/mazes/maze512-4-0.map not found");
+  std::string error;
+  if (!loadMovingAi(&m, &scen, &error)) {
+    state.SkipWithError(error.c_str());
     return;
   }
   mbot::planning::ObstacleDistanceOptions dopt;
