@@ -12,6 +12,8 @@
   <exec_depend>mbot_description</exec_depend>
   <exec_depend>mbot_teleop</exec_depend>
   <exec_depend>mbot_lidar</exec_depend>
+  <exec_depend>mbot_slam</exec_depend>
+  <exec_depend>mbot_navigation</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>rospy</exec_depend>

@@ -41,5 +41,7 @@
     <param name="report_file" value="$(arg report_file)"/>
     <param name="timeout_s" value="$(arg timeout_s)"/>
     <param name="exit_when_done" value="$(arg exit_when_done)"/>
+    <param name="home_x" value="$(arg x)"/>
+    <param name="home_y" value="$(arg y)"/>
   </node>
 </launch>

@@ -94,6 +94,8 @@ class MissionReport:
         self.timeout_s = float(rospy.get_param('~timeout_s', 900.0))
         self.clearance_m = float(rospy.get_param('~robot_clearance_m', 0.15))
         self.exit_when_done = bool(rospy.get_param('~exit_when_done', True))
+        # The start pose (the home the explorer returns to); the launch file passes its x, y.
+        self.home = (float(rospy.get_param('~home_x', 0.0)), float(rospy.get_param('~home_y', 0.0)))
         self.status = None
         self.started = None
         self.map = None
@@ -188,7 +190,7 @@ class MissionReport:
         if self.truth:
             t = np.array(self.truth)
             ax.plot(t[:, 1], t[:, 2], '-', color='tab:green', lw=1.5, label='ground truth')
-            ax.plot(t[0, 1], t[0, 2], 'o', color='tab:blue', label='start')
+            ax.plot(self.home[0], self.home[1], 'o', color='tab:blue', label='start')
             ax.plot(t[-1, 1], t[-1, 2], 'x', color='tab:red', ms=10, label='end')
         if self.trajectory is not None and self.trajectory.poses:
             xs = [p.pose.position.x for p in self.trajectory.poses]
@@ -216,7 +218,7 @@ class MissionReport:
                 cell = m.info.resolution ** 2
                 r['known_free_m2'] = round(float((data == 0).sum() * cell), 2)
                 r['known_m2'] = round(float((data >= 0).sum() * cell), 2)
-            home = (self.truth[0][1], self.truth[0][2]) if self.truth else None
+            home = self.home if self.truth else None
             if self.world_file and m is not None and home is not None:
                 world = map_agreement.load(self.world_file)
                 n, frac = reachable_known(world, m, home, self.clearance_m)

@@ -10,6 +10,11 @@ namespace {
 
 constexpr double kSqrt2 = 1.41421356237309504880;
 
+// Moves: 0..3 cardinal (E, N, W, S), 4..7 diagonal (NE, NW, SW, SE). Diagonal 4 + a needs the
+// cardinal cells a and (a + 1) % 4 beside it (no corner cutting).
+constexpr int kDc[8] = {1, 0, -1, 0, 1, -1, -1, 1};
+constexpr int kDr[8] = {0, 1, 0, -1, 1, 1, -1, -1};
+
 // Octile distance in cells.
 double octile(int dc, int dr) {
   const int a = std::abs(dc);
@@ -95,6 +100,7 @@ void AStarPlanner::setGrid(const ObstacleDistanceGrid& grid) {
   const double clear = options_.min_clearance_m;
   const double band = options_.cost_band_m;
   const bool use_band = band > 0.0 && options_.cost_weight > 0.0;
+  float min_penalty = 1e31f;
   for (int row = 0; row < height_; ++row) {
     for (int col = 0; col < width_; ++col) {
       const size_t i = static_cast<size_t>(row) * width_ + col;
@@ -109,15 +115,38 @@ void AStarPlanner::setGrid(const ObstacleDistanceGrid& grid) {
         p = options_.cost_weight * std::pow(x, options_.cost_exponent);
       }
       penalty_[i] = static_cast<float>(p);
+      min_penalty = std::min(min_penalty, penalty_[i]);
     }
   }
-  // A new grid invalidates every stamp; sizes change only when the grid does.
-  if (stamp_.size() != n) {
-    stamp_.assign(n, 0);
-    g_.resize(n);
-    parent_.resize(n);
-    closed_.resize(n);
+  // Every move costs at least its length times (1 + the smallest penalty of the map): scaling
+  // the octile heuristic by it keeps it admissible and consistent, and much tighter where all
+  // corridors lie inside the cost band (a maze of narrow corridors).
+  heuristic_per_cell_m_ = resolution_m_ * (1.0 + (min_penalty < 1e30f ? min_penalty : 0.0f));
+  if (nodes_.size() != n) {  // a new size invalidates every stamp
+    nodes_.assign(n, Node{0.0, -1, 0, 0.0f, 0});
     search_id_ = 0;
+  }
+  auto passable = [this](int col, int row) {
+    return col >= 0 && row >= 0 && col < width_ && row < height_ &&
+           penalty_[static_cast<size_t>(row) * width_ + col] >= 0.0f;
+  };
+  for (int row = 0; row < height_; ++row) {
+    for (int col = 0; col < width_; ++col) {
+      Node& node = nodes_[static_cast<size_t>(row) * width_ + col];
+      node.moves = 0;
+      node.half_penalty = 0.5f * penalty_[static_cast<size_t>(row) * width_ + col];
+      if (!passable(col, row)) continue;
+      uint8_t m = 0;
+      for (int k = 0; k < 4; ++k) {
+        if (passable(col + kDc[k], row + kDr[k])) m |= static_cast<uint8_t>(1u << k);
+      }
+      for (int a = 0; a < 4; ++a) {
+        const int k = 4 + a;
+        const bool sides = (m >> a & 1u) && (m >> ((a + 1) % 4) & 1u);
+        if (sides && passable(col + kDc[k], row + kDr[k])) m |= static_cast<uint8_t>(1u << k);
+      }
+      node.moves = m;
+    }
   }
 }
 
@@ -191,28 +220,26 @@ PlanResult AStarPlanner::plan(const Cell& start, const Cell& goal) {
   }
 
   // New search: bump the stamp; on wrap-around clear them once.
-  if (++search_id_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0u);
+  if (++search_id_ >= 0x7fffffffu) {
+    for (Node& n : nodes_) n.stamp = 0;
     search_id_ = 1;
   }
+  const uint32_t open_stamp = 2 * search_id_;
+  const uint32_t closed_stamp = open_stamp + 1;
   const double res = resolution_m_;
-  auto heuristic = [&](int32_t i) {
-    return octile(i % width_ - goal.col, i / width_ - goal.row) * res;
-  };
   // Heap order: lowest f first, ties to the larger g (deeper nodes, fewer expansions).
   auto worse = [](const OpenEntry& a, const OpenEntry& b) {
     return a.f > b.f || (a.f == b.f && a.g < b.g);
   };
   open_.clear();
-  stamp_[start_i] = search_id_;
-  g_[start_i] = 0.0;
-  parent_[start_i] = -1;
-  closed_[start_i] = 0;
-  open_.push_back({heuristic(start_i), 0.0, start_i});
+  nodes_[start_i].g = 0.0;
+  nodes_[start_i].parent = -1;
+  nodes_[start_i].stamp = open_stamp;
+  const double hs = heuristic_per_cell_m_;
+  open_.push_back({octile(start.col - goal.col, start.row - goal.row) * hs, 0.0f, start_i});
 
-  // Neighbour offsets: 0..3 cardinal (E, N, W, S), 4..7 diagonal (NE, NW, SW, SE).
-  static constexpr int kDc[8] = {1, 0, -1, 0, 1, -1, -1, 1};
-  static constexpr int kDr[8] = {0, 1, 0, -1, 1, 1, -1, -1};
+  int32_t offset[8];
+  for (int k = 0; k < 8; ++k) offset[k] = kDr[k] * width_ + kDc[k];
   const double step[2] = {res, kSqrt2 * res};
 
   int expanded = 0;
@@ -223,7 +250,8 @@ PlanResult AStarPlanner::plan(const Cell& start, const Cell& goal) {
     const OpenEntry e = open_.back();
     open_.pop_back();
     const int32_t i = e.index;
-    if (closed_[i] || e.g > g_[i]) continue;  // stale entry
+    Node& node = nodes_[i];
+    if (node.stamp == closed_stamp) continue;  // stale entry (see OpenEntry)
     if (i == goal_i) {
       found = true;
       break;
@@ -232,37 +260,25 @@ PlanResult AStarPlanner::plan(const Cell& start, const Cell& goal) {
       timed_out = true;
       break;
     }
-    closed_[i] = 1;
+    node.stamp = closed_stamp;
     ++expanded;
     const int col = i % width_;
     const int row = i / width_;
-    const double pen_i = penalty_[i];
-    bool card_ok[4];
-    for (int k = 0; k < 8; ++k) {
-      const int nc = col + kDc[k];
-      const int nr = row + kDr[k];
-      bool ok = nc >= 0 && nr >= 0 && nc < width_ && nr < height_;
-      const int32_t j = ok ? nr * width_ + nc : -1;
-      ok = ok && penalty_[j] >= 0.0f;
-      if (k < 4) {
-        card_ok[k] = ok;
-      } else {
-        // Diagonal k needs the two cardinal cells beside it: NE = E & N, NW = N & W, ...
-        const int a = k - 4;
-        ok = ok && card_ok[a] && card_ok[(a + 1) % 4];
-      }
-      if (!ok) continue;
-      const bool fresh = stamp_[j] != search_id_;
-      if (!fresh && closed_[j]) continue;
-      const double ng = e.g + step[k >= 4] * (1.0 + 0.5 * (pen_i + penalty_[j]));
-      if (fresh || ng < g_[j]) {
-        if (fresh) {
-          stamp_[j] = search_id_;
-          closed_[j] = 0;
-        }
-        g_[j] = ng;
-        parent_[j] = i;
-        open_.push_back({ng + heuristic(j), ng, j});
+    const double g_i = node.g;
+    const double half_pen_i = node.half_penalty;
+    for (unsigned m = node.moves; m != 0; m &= m - 1) {
+      const int k = __builtin_ctz(m);
+      const int32_t j = i + offset[k];
+      Node& next = nodes_[j];
+      if (next.stamp == closed_stamp) continue;
+      const bool fresh = next.stamp != open_stamp;
+      const double ng = g_i + step[k >= 4] * (1.0 + half_pen_i + next.half_penalty);
+      if (fresh || ng < next.g) {
+        next.g = ng;
+        next.parent = i;
+        next.stamp = open_stamp;
+        const double h = octile(col + kDc[k] - goal.col, row + kDr[k] - goal.row) * hs;
+        open_.push_back({ng + h, static_cast<float>(ng), j});
         std::push_heap(open_.begin(), open_.end(), worse);
       }
     }
@@ -280,8 +296,10 @@ PlanResult AStarPlanner::plan(const Cell& start, const Cell& goal) {
     return r;
   }
   r.status = PlanStatus::kOk;
-  r.cost = g_[goal_i];
-  for (int32_t i = goal_i; i >= 0; i = parent_[i]) r.cells.push_back({i % width_, i / width_});
+  r.cost = nodes_[goal_i].g;
+  for (int32_t i = goal_i; i >= 0; i = nodes_[i].parent) {
+    r.cells.push_back({i % width_, i / width_});
+  }
   std::reverse(r.cells.begin(), r.cells.end());
   r.points.reserve(r.cells.size());
   for (size_t k = 0; k < r.cells.size(); ++k) {

@@ -11,8 +11,9 @@
 //                for min_clearance_m <= d < min_clearance_m + cost_band_m, else 0
 // i.e. travelling one metre at the edge of the clearance costs (1 + cost_weight) m, falling to
 // 1 m at the far edge of the band (BotLab's distance cost, normalised to the band so the weight
-// has no units). The heuristic is the octile distance times the resolution: every move costs at
-// least its length, so it is admissible and consistent and the returned path has minimum cost.
+// has no units). The heuristic is the octile distance times the resolution times (1 + the
+// smallest penalty of any passable cell): every move costs at least that, so it is admissible
+// and consistent and the returned path has minimum cost.
 // With cost_weight = 0 (or cost_band_m = 0) and min_clearance_m = 0 (pureGrid()) the cost is
 // the octile path length and the path is a shortest 8-connected path.
 #pragma once
@@ -114,9 +115,12 @@ class AStarPlanner {
   WorldPoint cellToWorld(const Cell& cell) const;
 
  private:
+  // 16 bytes. g only breaks ties between equal f (float is enough); a stale entry (its node
+  // reached again more cheaply) always pops after its node was closed, the heuristic being
+  // consistent, so no exact g is needed to detect it.
   struct OpenEntry {
     double f;
-    double g;
+    float g;
     int32_t index;
   };
 
@@ -130,13 +134,23 @@ class AStarPlanner {
   double origin_y_m_ = 0.0;
   double cos_yaw_ = 1.0;
   double sin_yaw_ = 0.0;
+  // Heuristic per cell of octile distance (m): resolution * (1 + the map's smallest penalty).
+  double heuristic_per_cell_m_ = 1.0;
   // Per cell: the obstacle penalty (>= 0), or a negative value when impassable.
   std::vector<float> penalty_;
-  // Search state, valid for a cell only when stamp_[i] == search_id_ (no clearing per plan).
-  std::vector<uint32_t> stamp_;
-  std::vector<double> g_;
-  std::vector<int32_t> parent_;  // -1 for the start
-  std::vector<unsigned char> closed_;
+  // Per cell: the grid's static data (moves: bit k set when move k of plan() leads to a
+  // passable in-map cell without cutting a corner, 0 for impassable cells, so the search needs
+  // no bounds checks; half the penalty) and the search state, valid only when stamp is
+  // 2 * search_id_ (open) or 2 * search_id_ + 1 (closed), so nothing is cleared per plan. One
+  // 24-byte struct per cell: a neighbour costs one cache line.
+  struct Node {
+    double g;
+    int32_t parent;  // -1 for the start
+    uint32_t stamp;
+    float half_penalty;
+    uint8_t moves;
+  };
+  std::vector<Node> nodes_;
   uint32_t search_id_ = 0;
   std::vector<OpenEntry> open_;
 };
