@@ -88,6 +88,12 @@ void ExplorerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
     ROS_ERROR_THROTTLE(5.0, "frontier_explorer: map ignored: %s", error.c_str());
     return;
   }
+  if (!msg->header.frame_id.empty() && msg->header.frame_id != options_.global_frame) {
+    ROS_ERROR_THROTTLE(5.0,
+                       "frontier_explorer: map ignored: its frame '%s' is not global_frame '%s'",
+                       msg->header.frame_id.c_str(), options_.global_frame.c_str());
+    return;
+  }
   try {
     grid_.setMap(map);
   } catch (const std::invalid_argument& e) {
@@ -95,7 +101,6 @@ void ExplorerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
     return;
   }
   map_ = std::move(map);
-  map_frame_ = msg->header.frame_id;
   have_map_ = true;
 }
 
@@ -172,7 +177,6 @@ void ExplorerNode::onTimer(const ros::TimerEvent&) {
   const nav::GoalFeedback feedback = feedback_;
   const nav::ExplorerStep step = explorer_.update(map_, pose, feedback, now.toSec(), plan,
                                                   navigable);
-  if (started_.isZero() && step.state == nav::ExplorerState::kExploring) started_ = now;
   carryOut(step);
   publishMarkers(step.frontiers, step);
   publishStatus(step);

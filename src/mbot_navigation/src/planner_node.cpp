@@ -105,7 +105,6 @@ void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
   planner_.setGrid(grid_);
   map_ = std::move(map);
   have_map_ = true;
-  ++map_updates_;
   if (active_goal_ && pathBlocked()) {
     const geometry_msgs::PoseStamped goal = *active_goal_;
     const PlanOutcome out = execute(goal, "replan");

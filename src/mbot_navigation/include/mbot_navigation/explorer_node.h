@@ -81,7 +81,6 @@ class ExplorerNode {
   mbot::mapping::OccupancyMap map_;
   mbot::planning::ObstacleDistanceGrid grid_;
   bool have_map_ = false;
-  std::string map_frame_;
 
   // The goal last sent (map frame) and what is known about it.
   bool goal_sent_ = false;
@@ -93,7 +92,6 @@ class ExplorerNode {
   std::string last_state_;
   std::string last_message_;
   ros::Time last_status_;
-  ros::Time started_;
 };
 
 }  // namespace mbot_navigation

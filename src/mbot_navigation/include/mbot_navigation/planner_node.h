@@ -97,11 +97,9 @@ class PlannerNode {
   mbot::planning::ObstacleDistanceGrid grid_;
   mbot::planning::AStarPlanner planner_;
   bool have_map_ = false;
-  std::string map_frame_;
 
   std::optional<geometry_msgs::PoseStamped> active_goal_;  // in the global frame
   std::vector<mbot::planning::Cell> active_cells_;
-  int map_updates_ = 0;
 };
 
 }  // namespace mbot_navigation
