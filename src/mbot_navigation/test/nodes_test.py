@@ -177,7 +177,9 @@ class NodesTest(unittest.TestCase):
         self.goal_pub.publish(goal(2.0, 1.0, math.pi / 2))
         self.wait_for(lambda: self.plan is not None and self.plan.header.stamp >= sent and
                       len(self.plan.poses) >= 2, 5.0, 'a /plan')
-        self.assertEqual(self.planner.state, 'ok')
+        # The status comes on its own topic: it may arrive after the plan.
+        self.wait_for(lambda: self.planner.header.stamp >= sent, 5.0, 'a planner status')
+        self.assertEqual(self.planner.state, 'ok', self.planner.message)
         self.wait_for(lambda: self.controller is not None and self.controller.state ==
                       'goal_reached' and self.controller.header.stamp >= sent, 60.0,
                       'the goal to be reached')
