@@ -48,7 +48,7 @@ resample_ess_ratio: 1.0     # resample when ESS < ratio * N (1 = every update, a
 alpha_slow: 0.001           # augmented MCL (localization with a known map): random particles
 alpha_fast: 0.1             #   when the short-term likelihood drops below the long-term one
 max_random_fraction: 0.5    # at most this fraction of the particles is replaced per update
-injection_candidates: 20    # each injected particle: the best of this many random poses for the scan
+injection_candidates: 50    # each injected particle: the best of this many random poses for the scan
 estimate_top_fraction: 0.5  # pose from the best half by weight: follows the main mode of a split cloud
 # Sensor model: simplified (seed Algorithm 2, log odds) | gaussian (likelihood field).
 sensor_model: simplified
