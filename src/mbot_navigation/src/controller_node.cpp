@@ -50,11 +50,7 @@ bool loadControllerOptions(const ros::NodeHandle& pnh, ControllerNodeOptions* o,
 
 ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh,
                                const ControllerNodeOptions& options)
-    : nh_(nh),
-      pnh_(pnh),
-      options_(options),
-      tf_listener_(tf_),
-      controller_(options.controller) {
+    : nh_(nh), pnh_(pnh), options_(options), tf_listener_(tf_), controller_(options.controller) {
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 5);
   status_pub_ = pnh_.advertise<mbot_msgs::NavStatus>("status", 5, true);
   setState("idle", "waiting for a plan on /plan", 0.0, true);
@@ -145,8 +141,8 @@ void ControllerNode::onTimer(const ros::TimerEvent&) {
     last_update_ = ros::Time();
     return;
   }
-  const double dt = last_update_.isZero() ? 1.0 / options_.control_rate_hz
-                                          : (now - last_update_).toSec();
+  const double dt =
+      last_update_.isZero() ? 1.0 / options_.control_rate_hz : (now - last_update_).toSec();
   last_update_ = now;
   if (dt <= 0.0) return;  // sim time jumped back (bag loop): wait for the next tick
   const nav::ControlCommand cmd = controller_.update(pose, std::min(dt, 0.5));

@@ -73,11 +73,11 @@ ExplorerNode::ExplorerNode(ros::NodeHandle nh, ros::NodeHandle pnh,
   controller_status_sub_ = nh_.subscribe(options_.controller_ns + "/status", 10,
                                          &ExplorerNode::onControllerStatus, this);
   restart_srv_ = pnh_.advertiseService("restart", &ExplorerNode::onRestart, this);
-  timer_ = nh_.createTimer(ros::Duration(1.0 / options_.update_rate_hz), &ExplorerNode::onTimer,
-                           this);
+  timer_ =
+      nh_.createTimer(ros::Duration(1.0 / options_.update_rate_hz), &ExplorerNode::onTimer, this);
   nav::ExplorerStep first;
-  first.message = "waiting for /map and tf " + options_.global_frame + " -> " +
-                  options_.robot_frame;
+  first.message =
+      "waiting for /map and tf " + options_.global_frame + " -> " + options_.robot_frame;
   publishStatus(first);
 }
 
@@ -175,8 +175,8 @@ void ExplorerNode::onTimer(const ros::TimerEvent&) {
     return check;
   };
   const nav::GoalFeedback feedback = feedback_;
-  const nav::ExplorerStep step = explorer_.update(map_, pose, feedback, now.toSec(), plan,
-                                                  navigable);
+  const nav::ExplorerStep step =
+      explorer_.update(map_, pose, feedback, now.toSec(), plan, navigable);
   carryOut(step);
   publishMarkers(step.frontiers, step);
   publishStatus(step);
@@ -210,13 +210,12 @@ void ExplorerNode::carryOut(const nav::ExplorerStep& step) {
   feedback_ = nav::GoalFeedback::kActive;
   if (!make_plan_.call(srv) || !srv.response.success) {
     feedback_ = nav::GoalFeedback::kFailed;
-    ROS_WARN("frontier_explorer: goal (%.2f, %.2f) not accepted: %s", step.goal_x_m,
-             step.goal_y_m, srv.response.message.c_str());
+    ROS_WARN("frontier_explorer: goal (%.2f, %.2f) not accepted: %s", step.goal_x_m, step.goal_y_m,
+             srv.response.message.c_str());
     return;
   }
-  ROS_INFO("frontier_explorer: %s: goal (%.2f, %.2f), path %.2f m (%s)",
-           nav::toString(step.state), step.goal_x_m, step.goal_y_m, srv.response.length_m,
-           step.message.c_str());
+  ROS_INFO("frontier_explorer: %s: goal (%.2f, %.2f), path %.2f m (%s)", nav::toString(step.state),
+           step.goal_x_m, step.goal_y_m, srv.response.length_m, step.message.c_str());
 }
 
 void ExplorerNode::publishMarkers(const nav::FrontierResult& frontiers,
@@ -300,8 +299,8 @@ void ExplorerNode::publishStatus(const nav::ExplorerStep& step) {
   last_state_ = state;
   if (!step.message.empty()) last_message_ = step.message;
   last_status_ = now;
-  mbot_msgs::NavStatus s = makeStatus(now, state, step.message.empty() ? last_message_
-                                                                        : step.message);
+  mbot_msgs::NavStatus s =
+      makeStatus(now, state, step.message.empty() ? last_message_ : step.message);
   if (step.has_goal) {
     s.goal.header.frame_id = options_.global_frame;
     s.goal.pose.position.x = step.goal_x_m;

@@ -40,9 +40,9 @@ bool loadPlannerOptions(const ros::NodeHandle& pnh, PlannerNodeOptions* o, std::
     p.fail("parameter '" + pnh.resolveName("max_distance_m") +
            "' must be >= min_clearance_m + cost_band_m (distances are capped there)");
   }
-  for (const std::string& e : {o->astar.validate(pnh.getNamespace() + "/"),
-                               o->distance.validate(pnh.getNamespace() + "/"),
-                               o->simplifier.validate(pnh.getNamespace() + "/")}) {
+  for (const std::string& e :
+       {o->astar.validate(pnh.getNamespace() + "/"), o->distance.validate(pnh.getNamespace() + "/"),
+        o->simplifier.validate(pnh.getNamespace() + "/")}) {
     if (!e.empty()) p.fail(e);
   }
   if (!p.finish()) {
@@ -52,8 +52,7 @@ bool loadPlannerOptions(const ros::NodeHandle& pnh, PlannerNodeOptions* o, std::
   return true;
 }
 
-PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh,
-                         const PlannerNodeOptions& options)
+PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh, const PlannerNodeOptions& options)
     : nh_(nh),
       pnh_(pnh),
       options_(options),
@@ -123,8 +122,7 @@ bool PlannerNode::pathBlocked() const {
 
 bool PlannerNode::toGlobal(const geometry_msgs::PoseStamped& in, geometry_msgs::PoseStamped* out,
                            std::string* error) const {
-  const std::string frame = in.header.frame_id.empty() ? options_.global_frame
-                                                        : in.header.frame_id;
+  const std::string frame = in.header.frame_id.empty() ? options_.global_frame : in.header.frame_id;
   if (frame == options_.global_frame) {
     *out = in;
     out->header.frame_id = frame;
@@ -217,8 +215,8 @@ PlanOutcome PlannerNode::plan(const geometry_msgs::PoseStamped& goal_in,
     return fail(planning::toString(r.status), m.str());
   }
 
-  std::vector<planning::WorldPoint> pts = planning::simplifyPath(r.cells, grid_,
-                                                                  options_.simplifier);
+  std::vector<planning::WorldPoint> pts =
+      planning::simplifyPath(r.cells, grid_, options_.simplifier);
   // Exact ends: the robot's own position first, the goal point last (the cells' centres are up
   // to half a cell away from them).
   if (pts.empty()) pts.push_back(goal_w);
@@ -241,8 +239,8 @@ PlanOutcome PlannerNode::plan(const geometry_msgs::PoseStamped& goal_in,
       // Along the path; the last pose of a goal without a heading keeps the final segment's
       // direction (the robot arrives facing it and needs no turn; rviz needs a unit quaternion).
       const size_t a = i + 1 < pts.size() ? i : i - 1;
-      p.pose.orientation = quaternionFromYaw(
-          std::atan2(pts[a + 1].y_m - pts[a].y_m, pts[a + 1].x_m - pts[a].x_m));
+      p.pose.orientation =
+          quaternionFromYaw(std::atan2(pts[a + 1].y_m - pts[a].y_m, pts[a + 1].x_m - pts[a].x_m));
     }
     out.path.poses.push_back(p);
   }
@@ -291,11 +289,11 @@ void PlannerNode::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
 
 bool PlannerNode::onMakePlan(mbot_msgs::PlanPath::Request& req,
                              mbot_msgs::PlanPath::Response& res) {
-  PlanOutcome out = req.execute
-                        ? execute(req.goal, "service")
-                        : plan(req.goal, req.use_start
-                                             ? std::optional<geometry_msgs::PoseStamped>(req.start)
-                                             : std::nullopt);
+  PlanOutcome out =
+      req.execute
+          ? execute(req.goal, "service")
+          : plan(req.goal, req.use_start ? std::optional<geometry_msgs::PoseStamped>(req.start)
+                                         : std::nullopt);
   res.success = out.ok;
   res.status = out.status;
   res.message = out.message;
@@ -310,8 +308,8 @@ bool PlannerNode::onCancel(std_srvs::Trigger::Request&, std_srvs::Trigger::Respo
   active_cells_.clear();
   publishStop();
   res.success = true;
-  res.message = had ? "goal cancelled, empty /plan published"
-                    : "no active goal; empty /plan published";
+  res.message =
+      had ? "goal cancelled, empty /plan published" : "no active goal; empty /plan published";
   publishStatus("cancelled", res.message, 0.0, had ? &*had : nullptr);
   ROS_INFO("astar_planner: %s", res.message.c_str());
   return true;

@@ -63,9 +63,9 @@ class ControllerNode {
   mbot::navigation::MotionController controller_;
   geometry_msgs::PoseStamped goal_;
   ros::Time last_update_;
-  ros::Time stopped_at_;      // when the robot was last told to stop
-  bool moving_ = false;       // non-zero commands were sent since the last stop
-  bool holding_stop_ = false; // sending zeros until stopped_at_ + stop_hold_s
+  ros::Time stopped_at_;       // when the robot was last told to stop
+  bool moving_ = false;        // non-zero commands were sent since the last stop
+  bool holding_stop_ = false;  // sending zeros until stopped_at_ + stop_hold_s
   std::string state_;
   ros::Time last_status_;
 };
