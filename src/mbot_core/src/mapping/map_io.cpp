@@ -72,16 +72,6 @@ bool parseDouble(const std::string& text, double* out) {
   return true;
 }
 
-bool readFile(const std::string& path, std::string* contents, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(error, path + ": cannot open (" + std::strerror(errno) + ")");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return fail(error, path + ": read error");
-  *contents = ss.str();
-  return true;
-}
-
 std::string folderOf(const std::string& path) {
   const size_t slash = path.find_last_of('/');
   return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
@@ -353,6 +343,16 @@ bool writeAtomically(const std::string& path, const std::string& data, std::stri
 }
 
 }  // namespace
+
+bool readFile(const std::string& path, std::string* contents, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(error, path + ": cannot open (" + std::strerror(errno) + ")");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) return fail(error, path + ": read error");
+  *contents = ss.str();
+  return true;
+}
 
 bool loadMap(const std::string& yaml_path, OccupancyMap* out, std::string* error) {
   if (out == nullptr) return fail(error, yaml_path + ": no output map given");

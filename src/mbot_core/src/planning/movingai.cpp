@@ -1,11 +1,10 @@
 #include "mbot_core/planning/movingai.h"
 
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <sstream>
+
+#include "mbot_core/mapping/map_io.h"
 
 namespace mbot::planning {
 namespace {
@@ -21,16 +20,6 @@ bool fail(std::string* error, const std::string& message) {
 
 std::string at(const std::string& source, int line_no) {
   return source + ":" + std::to_string(line_no) + ": ";
-}
-
-bool readFile(const std::string& path, std::string* contents, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(error, path + ": cannot open (" + std::strerror(errno) + ")");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return fail(error, path + ": read error");
-  *contents = ss.str();
-  return true;
 }
 
 // Splits `text` into lines without their '\n' and a trailing '\r' (files from Windows).
@@ -183,7 +172,7 @@ bool parseMovingAiMap(const std::string& text, const std::string& source,
 
 bool loadMovingAiMap(const std::string& path, mapping::OccupancyMap* out, std::string* error) {
   std::string text;
-  if (!readFile(path, &text, error)) return false;
+  if (!mapping::readFile(path, &text, error)) return false;
   return parseMovingAiMap(text, path, out, error);
 }
 
@@ -249,7 +238,7 @@ bool parseMovingAiScenarios(const std::string& text, const std::string& source,
 bool loadMovingAiScenarios(const std::string& path, std::vector<MovingAiScenario>* out,
                            std::string* error) {
   std::string text;
-  if (!readFile(path, &text, error)) return false;
+  if (!mapping::readFile(path, &text, error)) return false;
   return parseMovingAiScenarios(text, path, out, error);
 }
 

@@ -30,6 +30,10 @@ namespace mbot::mapping {
 
 bool loadMap(const std::string& yaml_path, OccupancyMap* out, std::string* error);
 
+// The whole file, bytes as they are. False with "<path>: cannot open (...)" or "<path>: read
+// error" in *error (may be null).
+bool readFile(const std::string& path, std::string* contents, std::string* error);
+
 bool saveMap(const std::string& yaml_path, const OccupancyMap& map, std::string* error);
 
 }  // namespace mbot::mapping
