@@ -35,6 +35,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(mbot_core_test ${MBOT_CORE_TESTS})
   target_link_libraries(mbot_core_test mbot_core gtest_main)
   target_compile_options(mbot_core_test PRIVATE -Wall -Wextra -Werror)
+  # layering_test.cpp reads the library's own sources to check the layers of its folders.
+  target_compile_definitions(mbot_core_test PRIVATE MBOT_CORE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   # The pose-graph tests (test/pose_graph*_test.cpp) need mbot_core_graph, hence Ceres.
   catkin_add_gtest(mbot_core_graph_test ${MBOT_CORE_GRAPH_TESTS})
   target_link_libraries(mbot_core_graph_test mbot_core_graph gtest_main)

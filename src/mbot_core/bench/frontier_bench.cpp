@@ -7,12 +7,12 @@
 #include <cmath>
 #include <vector>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/navigation/frontiers.h"
 
 namespace {
 
-using mbot::mapping::OccupancyMap;
+using mbot::common::OccupancyMap;
 
 constexpr int kSize = 400;
 constexpr double kRes = 0.05;
@@ -23,7 +23,7 @@ OccupancyMap partiallyExploredMaze(double explored_radius_m) {
   OccupancyMap m;
   m.width = m.height = kSize;
   m.resolution_m = kRes;
-  m.cells.assign(kSize * kSize, mbot::mapping::kUnknownCell);
+  m.cells.assign(kSize * kSize, mbot::common::kUnknownCell);
   const int room = 40;  // cells per 2 m room
   const int door = 12;  // 0.6 m doors in the middle of each wall
   for (int row = 0; row < kSize; ++row) {
@@ -37,7 +37,7 @@ OccupancyMap partiallyExploredMaze(double explored_radius_m) {
       const double x = (col + 0.5) * kRes;
       const double y = (row + 0.5) * kRes;
       if (std::hypot(x - kRobotX, y - kRobotY) <= explored_radius_m) {
-        m.cells[row * kSize + col] = wall ? mbot::mapping::kOccupiedCell : mbot::mapping::kFreeCell;
+        m.cells[row * kSize + col] = wall ? mbot::common::kOccupiedCell : mbot::common::kFreeCell;
       }
     }
   }

@@ -11,26 +11,26 @@
 #include <memory>
 #include <vector>
 
-#include "mbot_core/mapping/log_odds_grid.h"
-#include "mbot_core/mapping/mapper.h"
-#include "mbot_core/slam/laser_rays.h"
+#include "mbot_core/common/laser_rays.h"
+#include "mbot_core/common/log_odds_grid.h"
+#include "mbot_core/slam/mapper.h"
 #include "mbot_core/slam/sensor_model.h"
 
 namespace {
 
-namespace mapping = mbot::mapping;
+namespace common = mbot::common;
 namespace slam = mbot::slam;
 using mbot::geometry::Pose2D;
 
 constexpr double kRes = 0.05;
 
 // A ring of rays of `range` m (a room around the robot, some rays without return).
-slam::LaserRays ringScan(double range) {
-  slam::LaserRays rays;
+common::LaserRays ringScan(double range) {
+  common::LaserRays rays;
   for (int i = 0; i < 360; ++i) {
     const double a = i * M_PI / 180.0;
     const double r = range * (0.6 + 0.4 * std::abs(std::cos(3 * a)));
-    slam::LaserRay ray;
+    common::LaserRay ray;
     ray.end_x = static_cast<float>(r * std::cos(a));
     ray.end_y = static_cast<float>(r * std::sin(a));
     ray.hit = i % 17 != 0;
@@ -39,12 +39,12 @@ slam::LaserRays ringScan(double range) {
   return rays;
 }
 
-std::unique_ptr<mapping::LogOddsGrid> officeGrid(double size_m) {
-  mapping::LogOddsGridOptions o;
+std::unique_ptr<common::LogOddsGrid> officeGrid(double size_m) {
+  common::LogOddsGridOptions o;
   o.width_cells = o.height_cells = static_cast<int>(std::lround(size_m / kRes));
   o.resolution_m = kRes;
   o.origin_x_m = o.origin_y_m = -size_m / 2;
-  auto grid = std::make_unique<mapping::LogOddsGrid>(o);
+  auto grid = std::make_unique<common::LogOddsGrid>(o);
   // Walls every 4 m in both directions (a building's worth of occupied cells), free between.
   for (int row = 0; row < o.height_cells; ++row) {
     for (int col = 0; col < o.width_cells; ++col) {
@@ -61,10 +61,10 @@ void mapUpdate(benchmark::State& state, Field* field) {
   const double size_m = static_cast<double>(state.range(0));
   const bool incremental = state.range(1) != 0;
   auto grid = officeGrid(size_m);
-  mapping::MapperOptions mo;
+  slam::MapperOptions mo;
   mo.max_range_m = 5.0;
-  mapping::Mapper mapper(mo);
-  const slam::LaserRays rays = ringScan(4.0);
+  slam::Mapper mapper(mo);
+  const common::LaserRays rays = ringScan(4.0);
   field->setMap(*grid);
   int k = 0;
   for (auto _ : state) {

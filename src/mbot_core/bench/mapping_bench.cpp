@@ -8,10 +8,10 @@
 #include <random>
 #include <vector>
 
-#include "mbot_core/mapping/log_odds_grid.h"
-#include "mbot_core/mapping/mapper.h"
+#include "mbot_core/common/log_odds_grid.h"
 #include "mbot_core/sim/lidar.h"
 #include "mbot_core/sim/world.h"
+#include "mbot_core/slam/mapper.h"
 #include "mbot_core/slam/odom_history.h"
 #include "mbot_core/slam/scan_preparation.h"
 
@@ -22,16 +22,16 @@ using mbot::geometry::Pose2D;
 // A 9.9 m square room (walls one 0.05 m cell thick) with a pillar, the robot off-centre: ranges
 // from ~0.5 m to ~11 m, like a real room scan. The grid spans exactly the world.
 mbot::sim::World room() {
-  mbot::mapping::OccupancyMap m;
+  mbot::common::OccupancyMap m;
   m.width = m.height = 200;
   m.resolution_m = 0.05;
   m.origin_x_m = m.origin_y_m = -5.0;
-  m.cells.assign(200 * 200, mbot::mapping::kFreeCell);
+  m.cells.assign(200 * 200, mbot::common::kFreeCell);
   for (int r = 0; r < 200; ++r) {
     for (int c = 0; c < 200; ++c) {
       const bool border = r == 0 || c == 0 || r == 199 || c == 199;
       const bool pillar = r >= 120 && r < 130 && c >= 60 && c < 70;
-      if (border || pillar) m.cells[r * 200 + c] = mbot::mapping::kOccupiedCell;
+      if (border || pillar) m.cells[r * 200 + c] = mbot::common::kOccupiedCell;
     }
   }
   return mbot::sim::World(m);
@@ -67,9 +67,9 @@ const Fixture& fixture() {
   return f;
 }
 
-mbot::mapping::LogOddsGrid grid10m() {
-  mbot::mapping::LogOddsGridOptions o;  // 200 x 200 at 0.05 m, origin (-5, -5)
-  return mbot::mapping::LogOddsGrid(o);
+mbot::common::LogOddsGrid grid10m() {
+  mbot::common::LogOddsGridOptions o;  // 200 x 200 at 0.05 m, origin (-5, -5)
+  return mbot::common::LogOddsGrid(o);
 }
 
 // range(0): max range (m).
@@ -78,12 +78,12 @@ void BM_IntegrateRays(benchmark::State& state) {
   const double max_range = static_cast<double>(state.range(0));
   mbot::slam::ScanPreparationOptions po;
   po.max_range_m = max_range;
-  mbot::slam::LaserRays rays;
+  mbot::common::LaserRays rays;
   mbot::slam::ScanPreparer(po).prepare(f.scan, f.mount, f.t_ref, &f.odom, &rays);
-  mbot::mapping::MapperOptions mo;
+  mbot::slam::MapperOptions mo;
   mo.max_range_m = max_range;
-  mbot::mapping::Mapper mapper(mo);
-  mbot::mapping::LogOddsGrid grid = grid10m();
+  mbot::slam::Mapper mapper(mo);
+  mbot::common::LogOddsGrid grid = grid10m();
   for (auto _ : state) {
     benchmark::DoNotOptimize(mapper.integrateRays(f.body_at_ref, rays, &grid));
   }
@@ -94,10 +94,10 @@ BENCHMARK(BM_IntegrateRays)->Arg(5)->Arg(12)->Unit(benchmark::kMicrosecond);
 
 void BM_IntegrateScan(benchmark::State& state) {
   const Fixture& f = fixture();
-  mbot::mapping::MapperOptions mo;
+  mbot::slam::MapperOptions mo;
   mo.max_range_m = static_cast<double>(state.range(0));
-  mbot::mapping::Mapper mapper(mo);
-  mbot::mapping::LogOddsGrid grid = grid10m();
+  mbot::slam::Mapper mapper(mo);
+  mbot::common::LogOddsGrid grid = grid10m();
   const Pose2D laser = mbot::geometry::compose(f.body_at_ref, f.mount);
   for (auto _ : state) {
     benchmark::DoNotOptimize(mapper.integrateScan(laser, f.scan.ranges, f.scan.angle_min,
@@ -113,7 +113,7 @@ void BM_PrepareScan(benchmark::State& state) {
   const Fixture& f = fixture();
   const bool deskew = state.range(0) != 0;
   const mbot::slam::ScanPreparer prep{mbot::slam::ScanPreparationOptions{}};
-  mbot::slam::LaserRays rays;
+  mbot::common::LaserRays rays;
   for (auto _ : state) {
     const mbot::slam::ScanPreparationStats st =
         prep.prepare(f.scan, f.mount, f.t_ref, deskew ? &f.odom : nullptr, &rays);

@@ -10,9 +10,9 @@
 #include <memory>
 #include <random>
 
-#include "mbot_core/mapping/log_odds_grid.h"
-#include "mbot_core/mapping/occupancy_map.h"
-#include "mbot_core/sim/random.h"
+#include "mbot_core/common/log_odds_grid.h"
+#include "mbot_core/common/occupancy_map.h"
+#include "mbot_core/common/random.h"
 #include "mbot_core/sim/world.h"
 #include "mbot_core/slam/particle_filter.h"
 #include "mbot_core/slam/sensor_model.h"
@@ -20,27 +20,27 @@
 namespace {
 
 using mbot::geometry::Pose2D;
-namespace mapping = mbot::mapping;
+namespace common = mbot::common;
 namespace slam = mbot::slam;
 
-void fillRect(mapping::OccupancyMap* m, double x0, double y0, double x1, double y1) {
+void fillRect(common::OccupancyMap* m, double x0, double y0, double x1, double y1) {
   for (int row = 0; row < m->height; ++row) {
     for (int col = 0; col < m->width; ++col) {
       const double x = (col + 0.5) * m->resolution_m;
       const double y = (row + 0.5) * m->resolution_m;
       if (x >= x0 && x <= x1 && y >= y0 && y <= y1) {
-        m->cells[static_cast<size_t>(row) * m->width + col] = mapping::kOccupiedCell;
+        m->cells[static_cast<size_t>(row) * m->width + col] = common::kOccupiedCell;
       }
     }
   }
 }
 
 // An office-like map: outer walls, a 3 x 3 grid of rooms with doorways, some furniture.
-mapping::OccupancyMap officeMap(double size_m, double res) {
-  mapping::OccupancyMap m;
+common::OccupancyMap officeMap(double size_m, double res) {
+  common::OccupancyMap m;
   m.width = m.height = static_cast<int>(std::lround(size_m / res));
   m.resolution_m = res;
-  m.cells.assign(static_cast<size_t>(m.width) * m.height, mapping::kFreeCell);
+  m.cells.assign(static_cast<size_t>(m.width) * m.height, common::kFreeCell);
   const double t = 0.1;  // wall thickness
   fillRect(&m, 0, 0, size_m, t);
   fillRect(&m, 0, size_m - t, size_m, size_m);
@@ -56,20 +56,20 @@ mapping::OccupancyMap officeMap(double size_m, double res) {
   }
   std::mt19937_64 rng(7);
   for (int i = 0; i < 25; ++i) {
-    const double x = 0.5 + mbot::sim::uniform01(rng) * (size_m - 1.5);
-    const double y = 0.5 + mbot::sim::uniform01(rng) * (size_m - 1.5);
-    fillRect(&m, x, y, x + 0.2 + 0.4 * mbot::sim::uniform01(rng),
-             y + 0.2 + 0.4 * mbot::sim::uniform01(rng));
+    const double x = 0.5 + mbot::common::uniform01(rng) * (size_m - 1.5);
+    const double y = 0.5 + mbot::common::uniform01(rng) * (size_m - 1.5);
+    fillRect(&m, x, y, x + 0.2 + 0.4 * mbot::common::uniform01(rng),
+             y + 0.2 + 0.4 * mbot::common::uniform01(rng));
   }
   return m;
 }
 
-slam::LaserRays scanAt(const mbot::sim::World& world, const Pose2D& pose, int n = 360) {
-  slam::LaserRays scan;
+common::LaserRays scanAt(const mbot::sim::World& world, const Pose2D& pose, int n = 360) {
+  common::LaserRays scan;
   for (int i = 0; i < n; ++i) {
     const double a = -M_PI + 2.0 * M_PI * i / n;
     const double r = world.castRay(pose.x, pose.y, pose.theta + a, 12.0);
-    slam::LaserRay ray;
+    common::LaserRay ray;
     ray.hit = r < 12.0;
     ray.end_x = static_cast<float>(std::min(r, 12.0) * std::cos(a));
     ray.end_y = static_cast<float>(std::min(r, 12.0) * std::sin(a));
@@ -79,10 +79,10 @@ slam::LaserRays scanAt(const mbot::sim::World& world, const Pose2D& pose, int n 
 }
 
 struct Scene {
-  mapping::OccupancyMap map = officeMap(10.0, 0.05);
+  common::OccupancyMap map = officeMap(10.0, 0.05);
   mbot::sim::World world{map};
   Pose2D pose{1.7, 1.5, 0.3};
-  slam::LaserRays scan = scanAt(world, pose);
+  common::LaserRays scan = scanAt(world, pose);
   slam::GaussianLikelihoodField gaussian{slam::GaussianLikelihoodFieldOptions{}};
   slam::SimplifiedLikelihoodField simplified{slam::SimplifiedLikelihoodFieldOptions{}};
   // The same with bilinear interpolation (what mbot_slam's config uses).
@@ -157,8 +157,9 @@ void BM_SensorOnly(benchmark::State& state) {
   slam::ParticleVector particles(1000);
   std::mt19937_64 rng(3);
   for (auto& p : particles) {
-    p.pose = {s.pose.x + 0.1 * mbot::sim::gaussian(rng), s.pose.y + 0.1 * mbot::sim::gaussian(rng),
-              s.pose.theta + 0.05 * mbot::sim::gaussian(rng)};
+    p.pose = {s.pose.x + 0.1 * mbot::common::gaussian(rng),
+              s.pose.y + 0.1 * mbot::common::gaussian(rng),
+              s.pose.theta + 0.05 * mbot::common::gaussian(rng)};
   }
   slam::PreparedScan scan;
   slam::prepareScan(s.scan, m.rayOptions(), &scan);
@@ -179,12 +180,12 @@ BENCHMARK(BM_SensorOnly)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 void BM_SetMap(benchmark::State& state) {
   const int cells = static_cast<int>(state.range(0));
   const int which = static_cast<int>(state.range(1));
-  const mapping::OccupancyMap map = officeMap(cells * 0.05, 0.05);
-  mapping::LogOddsGridOptions go;
+  const common::OccupancyMap map = officeMap(cells * 0.05, 0.05);
+  common::LogOddsGridOptions go;
   go.width_cells = go.height_cells = cells;
   go.resolution_m = 0.05;
   go.origin_x_m = go.origin_y_m = 0.0;
-  mapping::LogOddsGrid grid(go);
+  common::LogOddsGrid grid(go);
   for (int row = 0; row < cells; ++row) {
     for (int col = 0; col < cells; ++col)
       grid.update(col, row, map.at(col, row) >= 50 ? 3.5f : -1.0f);

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/planning/astar_planner.h"
 #include "mbot_core/planning/movingai.h"
 #include "mbot_core/planning/obstacle_distance_grid.h"
@@ -19,7 +19,7 @@
 
 namespace {
 
-using mbot::mapping::OccupancyMap;
+using mbot::common::OccupancyMap;
 using mbot::planning::AStarOptions;
 using mbot::planning::AStarPlanner;
 using mbot::planning::Cell;
@@ -32,12 +32,12 @@ OccupancyMap emptyGrid() {
   OccupancyMap m;
   m.width = m.height = kN;
   m.resolution_m = 0.05;
-  m.cells.assign(kN * kN, mbot::mapping::kFreeCell);
+  m.cells.assign(kN * kN, mbot::common::kFreeCell);
   return m;
 }
 
 void set(OccupancyMap* m, int col, int row) {
-  if (m->inBounds(col, row)) m->cells[row * m->width + col] = mbot::mapping::kOccupiedCell;
+  if (m->inBounds(col, row)) m->cells[row * m->width + col] = mbot::common::kOccupiedCell;
 }
 
 // 10 x 10 cm blocks on 6% of a 0.1 m lattice, none within 0.5 m of the start and goal corners.
@@ -108,12 +108,12 @@ OccupancyMap mazeGrid() {
     if (nx != cx) {
       const int wall_col = std::max(cx, nx) * kSize;
       for (int r = cy * kSize + 1; r < (cy + 1) * kSize; ++r) {
-        m.cells[r * kN + wall_col] = mbot::mapping::kFreeCell;
+        m.cells[r * kN + wall_col] = mbot::common::kFreeCell;
       }
     } else {
       const int wall_row = std::max(cy, ny) * kSize;
       for (int c = cx * kSize + 1; c < (cx + 1) * kSize; ++c) {
-        m.cells[wall_row * kN + c] = mbot::mapping::kFreeCell;
+        m.cells[wall_row * kN + c] = mbot::common::kFreeCell;
       }
     }
     stack.push_back({nx, ny});

@@ -57,6 +57,7 @@ list(FILTER MBOT_CORE_TESTS EXCLUDE REGEX ".*/test/pose_graph[^/]*_test\\.cpp$")
 add_executable(mbot_core_test ${MBOT_CORE_TESTS})
 target_link_libraries(mbot_core_test mbot_core gtest_main)
 target_compile_options(mbot_core_test PRIVATE -Wall -Wextra -Werror)
+target_compile_definitions(mbot_core_test PRIVATE MBOT_CORE_SOURCE_DIR="${MBOT_CORE_DIR}")
 
 # The portable firmware core (C), the same target definition as the firmware and catkin builds.
 include(${MBOT_TOP_DIR}/firmware/core/mbot_fw_core.cmake)

@@ -14,27 +14,27 @@
 #include <random>
 #include <string>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/slam/likelihood_field.h"
 #include "mbot_core/slam/sensor_model.h"
 
 namespace {
 
-namespace mapping = mbot::mapping;
+namespace common = mbot::common;
 namespace slam = mbot::slam;
 using mbot::geometry::Pose2D;
 
 // Outer walls plus random 0.2-0.6 m blocks.
-mapping::OccupancyMap testMap() {
-  mapping::OccupancyMap m;
+common::OccupancyMap testMap() {
+  common::OccupancyMap m;
   m.width = m.height = 200;
   m.resolution_m = 0.05;
-  m.cells.assign(static_cast<size_t>(m.width) * m.height, mapping::kFreeCell);
+  m.cells.assign(static_cast<size_t>(m.width) * m.height, common::kFreeCell);
   std::mt19937 rng(3);
   auto fill = [&m](int c0, int r0, int c1, int r1) {
     for (int r = r0; r < r1 && r < m.height; ++r) {
       for (int c = c0; c < c1 && c < m.width; ++c) {
-        m.cells[static_cast<size_t>(r) * m.width + c] = mapping::kOccupiedCell;
+        m.cells[static_cast<size_t>(r) * m.width + c] = common::kOccupiedCell;
       }
     }
   };
@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  const mapping::OccupancyMap map = testMap();
+  const common::OccupancyMap map = testMap();
   const slam::PreparedScan scan = testScan();
   slam::SimplifiedLikelihoodFieldOptions nearest_options;
   slam::SimplifiedLikelihoodFieldOptions interp_options;

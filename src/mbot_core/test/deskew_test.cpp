@@ -8,11 +8,11 @@
 #include <random>
 #include <vector>
 
+#include "mbot_core/common/log_odds_grid.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/log_odds_grid.h"
-#include "mbot_core/mapping/mapper.h"
 #include "mbot_core/sim/lidar.h"
 #include "mbot_core/sim/world.h"
+#include "mbot_core/slam/mapper.h"
 #include "mbot_core/slam/odom_history.h"
 #include "mbot_core/slam/scan_preparation.h"
 #include "sim_test_worlds.h"
@@ -85,14 +85,14 @@ Quality mapWhileMoving(const Trajectory& traj, double lidar_rate_hz, int scans, 
     odom.push(i * 0.01, geometry::between(map_to_odom, traj.at(i * 0.01)));
   }
 
-  mapping::LogOddsGridOptions go;
+  common::LogOddsGridOptions go;
   go.width_cells = go.height_cells = static_cast<int>(std::lround(kInterior / kRes)) + 2;
   go.resolution_m = kRes;
   go.origin_x_m = go.origin_y_m = 0.0;  // aligned with the world's cells
-  mapping::LogOddsGrid grid(go);
-  mapping::MapperOptions mo;
+  common::LogOddsGrid grid(go);
+  slam::MapperOptions mo;
   mo.max_range_m = 12.0;
-  mapping::Mapper mapper(mo);
+  slam::Mapper mapper(mo);
   ScanPreparationOptions po;
   po.max_range_m = 12.0;
   po.deskew = deskew;
@@ -100,7 +100,7 @@ Quality mapWhileMoving(const Trajectory& traj, double lidar_rate_hz, int scans, 
 
   int hits = 0;
   int hits_near = 0;
-  LaserRays rays;
+  common::LaserRays rays;
   for (int k = 0; k < scans; ++k) {
     const sim::Scan& s = sim_scans[k];
     const LaserScan scan{s.stamp_s,   s.angle_min, s.angle_increment, s.time_increment,
@@ -110,7 +110,7 @@ Quality mapWhileMoving(const Trajectory& traj, double lidar_rate_hz, int scans, 
     EXPECT_EQ(st.deskewApplied(), deskew);
     const Pose2D body = traj.at(t_ref);
     mapper.integrateRays(body, rays, &grid);
-    for (const LaserRay& r : rays.rays) {
+    for (const common::LaserRay& r : rays.rays) {
       if (!r.hit) continue;
       const Pose2D end = geometry::compose(body, {r.end_x, r.end_y, 0.0});
       ++hits;

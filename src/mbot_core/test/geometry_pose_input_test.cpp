@@ -235,19 +235,19 @@ TEST(PoseCovariance, RefusesAWrongSize) {
   EXPECT_FALSE(checkPlanarCovariance(nullptr, 36).ok);
 }
 
-mapping::OccupancyMap map4x2() {
-  mapping::OccupancyMap m;
+common::OccupancyMap map4x2() {
+  common::OccupancyMap m;
   m.width = 80;  // 4 m x 2 m at 0.05 m, origin (-1, -1)
   m.height = 40;
   m.resolution_m = 0.05;
   m.origin_x_m = -1.0;
   m.origin_y_m = -1.0;
-  m.cells.assign(80 * 40, mapping::kUnknownCell);
+  m.cells.assign(80 * 40, common::kUnknownCell);
   return m;
 }
 
 TEST(MapBounds, InsideEdgesAndMargin) {
-  const mapping::OccupancyMap m = map4x2();
+  const common::OccupancyMap m = map4x2();
   EXPECT_TRUE(checkInsideMap(0.0, 0.0, m, 0.0).ok);
   // The edges themselves (x -1 and 3, y -1 and 1) are inside; the margin widens them.
   EXPECT_TRUE(checkInsideMap(-1.0, -1.0, m, 0.0).ok);
@@ -264,19 +264,19 @@ TEST(MapBounds, InsideEdgesAndMargin) {
 }
 
 TEST(MapBounds, FarAwayNonFiniteAndEmptyMap) {
-  const mapping::OccupancyMap m = map4x2();
+  const common::OccupancyMap m = map4x2();
   EXPECT_FALSE(checkInsideMap(1e9, 1e9, m, 0.5).ok);
   EXPECT_FALSE(checkInsideMap(-1.6e148, 0.0, m, 0.5).ok);
   const MapBoundsResult nan = checkInsideMap(kNaN, 0.0, m, 0.5);
   EXPECT_FALSE(nan.ok);
   EXPECT_NE(nan.reason.find("not finite"), std::string::npos) << nan.reason;
-  EXPECT_FALSE(checkInsideMap(0.0, 0.0, mapping::OccupancyMap(), 0.5).ok);
+  EXPECT_FALSE(checkInsideMap(0.0, 0.0, common::OccupancyMap(), 0.5).ok);
 }
 
 TEST(MapBounds, RotatedOrigin) {
   // Rotated by +90 degrees: the map's x axis points along world +y, so it covers world
   // x in [-2, 0], y in [0, 4] from origin (0, 0).
-  mapping::OccupancyMap m = map4x2();
+  common::OccupancyMap m = map4x2();
   m.origin_x_m = 0.0;
   m.origin_y_m = 0.0;
   m.origin_yaw_rad = M_PI / 2.0;

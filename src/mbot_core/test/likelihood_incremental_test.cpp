@@ -4,14 +4,14 @@
 #include <random>
 #include <vector>
 
-#include "mbot_core/mapping/log_odds_grid.h"
+#include "mbot_core/common/log_odds_grid.h"
 #include "mbot_core/slam/sensor_model.h"
 
 namespace mbot::slam {
 namespace {
 
-mapping::LogOddsGridOptions gridOptions() {
-  mapping::LogOddsGridOptions o;
+common::LogOddsGridOptions gridOptions() {
+  common::LogOddsGridOptions o;
   o.width_cells = 90;
   o.height_cells = 70;
   o.resolution_m = 0.05;
@@ -22,7 +22,7 @@ mapping::LogOddsGridOptions gridOptions() {
 
 // A burst of updates like one scan's: a few short walls (l_occ) and free cells (l_free) in a
 // random box of at most 25 x 25 cells, sometimes erasing a wall.
-void randomScan(std::mt19937_64* rng, mapping::LogOddsGrid* grid) {
+void randomScan(std::mt19937_64* rng, common::LogOddsGrid* grid) {
   std::uniform_int_distribution<int> cx(0, grid->width() - 1), cy(0, grid->height() - 1);
   std::uniform_int_distribution<int> d(-12, 12);
   const int x0 = cx(*rng), y0 = cy(*rng);
@@ -47,7 +47,7 @@ void expectSameTable(const Field& incremental, const Field& full, int step) {
 
 TEST(LikelihoodIncremental, SimplifiedEqualsAFullRebuildOnRandomUpdates) {
   std::mt19937_64 rng(11);
-  mapping::LogOddsGrid grid(gridOptions());
+  common::LogOddsGrid grid(gridOptions());
   SimplifiedLikelihoodFieldOptions o;
   SimplifiedLikelihoodField incremental(o);
   for (int step = 0; step < 60; ++step) {
@@ -62,7 +62,7 @@ TEST(LikelihoodIncremental, SimplifiedEqualsAFullRebuildOnRandomUpdates) {
 
 void gaussianCase(bool to_edge, double max_dist_m, uint64_t seed) {
   std::mt19937_64 rng(seed);
-  mapping::LogOddsGrid grid(gridOptions());
+  common::LogOddsGrid grid(gridOptions());
   GaussianLikelihoodFieldOptions o;
   o.max_dist_m = max_dist_m;
   o.distance_to_cell_edge = to_edge;
@@ -90,15 +90,15 @@ TEST(LikelihoodIncremental, GaussianToCellEdgeWithAShortCapEqualsAFullRebuild) {
 }
 
 TEST(LikelihoodIncremental, AGrownGridOrAKnownMapIsRebuiltWhole) {
-  mapping::LogOddsGrid grid(gridOptions());
+  common::LogOddsGrid grid(gridOptions());
   grid.update(10, 10, 3.5f);
   GaussianLikelihoodField field{GaussianLikelihoodFieldOptions{}};
   field.updateMap(grid, grid.changedCells());  // first map: whole
   grid.clearChangedCells();
-  mapping::GridGrowthOptions growth;
+  common::GridGrowthOptions growth;
   growth.max_width_cells = 200;
   growth.max_height_cells = 200;
-  ASSERT_TRUE(grid.growToInclude(mapping::CellBox{-5, -5, 0, 0}, growth).grew);
+  ASSERT_TRUE(grid.growToInclude(common::CellBox{-5, -5, 0, 0}, growth).grew);
   grid.update(0, 0, 3.5f);
   field.updateMap(grid, grid.changedCells());
   GaussianLikelihoodField full{GaussianLikelihoodFieldOptions{}};
@@ -107,7 +107,7 @@ TEST(LikelihoodIncremental, AGrownGridOrAKnownMapIsRebuiltWhole) {
   EXPECT_EQ(field.origin().x, grid.originXM());
   expectSameTable(field, full, 0);
   // An empty change leaves the table as it is.
-  field.updateMap(grid, mapping::CellBox{});
+  field.updateMap(grid, common::CellBox{});
   expectSameTable(field, full, 1);
 }
 

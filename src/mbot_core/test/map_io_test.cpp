@@ -1,4 +1,4 @@
-#include "mbot_core/mapping/map_io.h"
+#include "mbot_core/common/map_io.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace mbot::mapping {
+namespace mbot::common {
 namespace {
 
 namespace fs = std::filesystem;
@@ -506,4 +506,4 @@ TEST(MapIoDataset, WillowGarage) {
 }
 
 }  // namespace
-}  // namespace mbot::mapping
+}  // namespace mbot::common

@@ -1,13 +1,13 @@
 // The command line of mbot_slam's map_saver (mapping/map_saver_args): map_saver 1.14's flags,
 // defaults and ranges; every bad argument named.
-#include "mbot_core/mapping/map_saver_args.h"
+#include "mbot_core/common/map_saver_args.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-namespace mbot::mapping {
+namespace mbot::common {
 namespace {
 
 TEST(MapSaverArgs, DefaultsAreMapSavers) {
@@ -69,4 +69,4 @@ TEST(MapSaverArgs, BadArgumentsAreNamed) {
 }
 
 }  // namespace
-}  // namespace mbot::mapping
+}  // namespace mbot::common

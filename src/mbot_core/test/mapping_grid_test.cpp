@@ -4,10 +4,10 @@
 #include <utility>
 #include <vector>
 
-#include "mbot_core/mapping/bresenham.h"
-#include "mbot_core/mapping/log_odds_grid.h"
+#include "mbot_core/common/bresenham.h"
+#include "mbot_core/common/log_odds_grid.h"
 
-namespace mbot::mapping {
+namespace mbot::common {
 namespace {
 
 using Cells = std::vector<std::pair<int, int>>;
@@ -165,4 +165,4 @@ TEST(LogOddsGrid, ToOccupancyMapSeparatesUnknownFromZero) {
 }
 
 }  // namespace
-}  // namespace mbot::mapping
+}  // namespace mbot::common

@@ -6,8 +6,8 @@
 #include <limits>
 #include <vector>
 
-#include "mbot_core/mapping/log_odds_grid.h"
-#include "mbot_core/mapping/mapper.h"
+#include "mbot_core/common/log_odds_grid.h"
+#include "mbot_core/slam/mapper.h"
 #include "mbot_core/slam/scan_preparation.h"
 #include "mbot_core/slam/slam_state.h"
 #include "mbot_core/slam/slam_system.h"
@@ -15,11 +15,11 @@
 namespace mbot {
 namespace {
 
-using mapping::CellBox;
-using mapping::GridGrowth;
-using mapping::GridGrowthOptions;
-using mapping::LogOddsGrid;
-using mapping::LogOddsGridOptions;
+using common::CellBox;
+using common::GridGrowth;
+using common::GridGrowthOptions;
+using common::LogOddsGrid;
+using common::LogOddsGridOptions;
 
 LogOddsGridOptions smallGrid() {
   LogOddsGridOptions o;
@@ -141,9 +141,9 @@ TEST(LogOddsGridGrowth, TheMaximumSizeLimitsGrowthAndSaysSo) {
 }
 
 // A room-free world: one ray straight ahead to a wall `range` m away, from a robot at x.
-slam::LaserRays oneRay(double range, bool hit) {
-  slam::LaserRays rays;
-  slam::LaserRay r;
+common::LaserRays oneRay(double range, bool hit) {
+  common::LaserRays rays;
+  common::LaserRay r;
   r.end_x = static_cast<float>(range);
   r.hit = hit;
   rays.rays.push_back(r);
@@ -177,7 +177,7 @@ TEST(SlamSystemGrowth, RaysBeyondTheEdgeAreMappedAfterGrowth) {
   // The published map follows.
   EXPECT_EQ(slam.map().width, g.width());
   // The robot drives off the initial grid (no ray needed for that to count).
-  slam::LaserRays behind = oneRay(0.5, true);
+  common::LaserRays behind = oneRay(0.5, true);
   const slam::SlamUpdate v = slam.update({-4.0, 0, 0}, behind);
   EXPECT_TRUE(v.map_grew);
   EXPECT_TRUE(slam.grid()->worldToCell(-4.0, 0.0, &col, &row));
@@ -236,13 +236,13 @@ TEST(SlamSystemGrowth, LocalizationReportsLeavingTheKnownMap) {
   o.mode = slam::SlamMode::kLocalization;
   o.filter.num_particles = 50;
   slam::SlamSystem slam(o, 1);
-  mapping::OccupancyMap map;
+  common::OccupancyMap map;
   map.width = 20;
   map.height = 20;
   map.resolution_m = 0.1;
   map.origin_x_m = -1.0;
   map.origin_y_m = -1.0;
-  map.cells.assign(400, mapping::kFreeCell);
+  map.cells.assign(400, common::kFreeCell);
   std::string error;
   ASSERT_TRUE(slam.setKnownMap(map, &error)) << error;
   slam.update({0, 0, 0}, oneRay(0.5, true));
@@ -270,7 +270,7 @@ slam::LaserScan scanOf(std::vector<float> ranges) {
   return s;
 }
 
-double rayLength(const slam::LaserRay& r) {
+double rayLength(const common::LaserRay& r) {
   return std::hypot(r.end_x - r.origin_x, r.end_y - r.origin_y);
 }
 
@@ -281,7 +281,7 @@ TEST(NoReturnRays, ClearOnlyUpToTheBound) {
   slam::ScanPreparationOptions o;
   o.max_range_m = 5.0;
   o.deskew = false;
-  slam::LaserRays rays;
+  common::LaserRays rays;
 
   // Default: as before, every non-hit ray out to max_range_m.
   slam::ScanPreparationStats st = slam::prepareScan(scan, {}, 0.0, nullptr, o, &rays);
@@ -319,10 +319,10 @@ TEST(NoReturnRays, TheMapperBoundsThemToo) {
   go.origin_x_m = -0.5;
   go.origin_y_m = -0.5;
   auto freeCellsAlongX = [&](double bound) {
-    mapping::MapperOptions mo;
+    slam::MapperOptions mo;
     mo.max_range_m = 5.0;
     mo.no_return_clear_m = bound;
-    mapping::Mapper mapper(mo);
+    slam::Mapper mapper(mo);
     LogOddsGrid grid(go);
     mapper.integrateScan({0, 0, 0}, {inf}, 0.0, 0.1, 0.1, 12.0, &grid);
     int n = 0;

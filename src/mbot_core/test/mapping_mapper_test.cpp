@@ -5,12 +5,12 @@
 #include <random>
 #include <vector>
 
-#include "mbot_core/mapping/log_odds_grid.h"
-#include "mbot_core/mapping/mapper.h"
-#include "mbot_core/slam/laser_rays.h"
+#include "mbot_core/common/laser_rays.h"
+#include "mbot_core/common/log_odds_grid.h"
+#include "mbot_core/slam/mapper.h"
 #include "mbot_core/slam/scan_preparation.h"
 
-namespace mbot::mapping {
+namespace mbot::slam {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -19,14 +19,14 @@ constexpr double kRangeMin = 0.1;
 constexpr double kRangeMax = 12.0;
 
 // 5 x 5 cells of 1 m, origin (0, 0): cell (c, r) spans [c, c+1) x [r, r+1).
-LogOddsGrid grid5x5() {
-  LogOddsGridOptions o;
+common::LogOddsGrid grid5x5() {
+  common::LogOddsGridOptions o;
   o.width_cells = 5;
   o.height_cells = 5;
   o.resolution_m = 1.0;
   o.origin_x_m = 0.0;
   o.origin_y_m = 0.0;
-  return LogOddsGrid(o);
+  return common::LogOddsGrid(o);
 }
 
 MapperOptions mapperOptions() {
@@ -36,7 +36,7 @@ MapperOptions mapperOptions() {
 }
 
 // expected[row][col] with row 0 (bottom, y in [0, 1)) FIRST, i.e. printed upside down.
-void expectLogOdds(const LogOddsGrid& grid, const float (&expected)[5][5]) {
+void expectLogOdds(const common::LogOddsGrid& grid, const float (&expected)[5][5]) {
   for (int row = 0; row < 5; ++row) {
     for (int col = 0; col < 5; ++col) {
       EXPECT_FLOAT_EQ(grid.at(col, row), expected[row][col]) << "col " << col << " row " << row;
@@ -62,7 +62,7 @@ TEST(MappingMapper, DefaultOptionsMatchSeedAndValidate) {
 // (0,0) (1,1) (2,1) (3,2) (y = 2x/3 rounds to 0, 1, 1, 2). The laser is yawed so that the
 // pose's theta and angle_min both enter the bearing.
 TEST(MappingMapper, OneHitRayMatchesLiteralTable) {
-  LogOddsGrid grid = grid5x5();
+  common::LogOddsGrid grid = grid5x5();
   const double bearing = std::atan2(2.0, 3.0);
   const geometry::Pose2D laser{0.5, 0.5, 0.3};
   const std::vector<float> ranges = {static_cast<float>(std::sqrt(13.0))};
@@ -84,7 +84,7 @@ TEST(MappingMapper, OneHitRayMatchesLiteralTable) {
   };
   expectLogOdds(grid, expected);
 
-  const int8_t U = kUnknownCell, F = kFreeCell, O = kOccupiedCell;
+  const int8_t U = common::kUnknownCell, F = common::kFreeCell, O = common::kOccupiedCell;
   const std::vector<int8_t> occupancy = {F, U, U, U, U,  //
                                          U, F, F, U, U,  //
                                          U, U, U, O, U,  //
@@ -94,7 +94,7 @@ TEST(MappingMapper, OneHitRayMatchesLiteralTable) {
 }
 
 TEST(MappingMapper, MaxRangeAndInfRaysClearButMarkNothing) {
-  LogOddsGrid grid = grid5x5();
+  common::LogOddsGrid grid = grid5x5();
   Mapper mapper(mapperOptions());  // max_range_m 3
   // Ray 0 along +x: +inf. Ray 1 along +y: exactly range_max. Ray 2 along -x (mostly off the
   // map): a 4.5 m return, beyond max_range_m, so a no-return ray too.
@@ -115,11 +115,11 @@ TEST(MappingMapper, MaxRangeAndInfRaysClearButMarkNothing) {
       {0, 0, 0, 0, 0},      // row 4
   };
   expectLogOdds(grid, expected);
-  for (int8_t cell : grid.toOccupancyMap().cells) EXPECT_NE(cell, kOccupiedCell);
+  for (int8_t cell : grid.toOccupancyMap().cells) EXPECT_NE(cell, common::kOccupiedCell);
 }
 
 TEST(MappingMapper, NaNAndTooShortRaysAreSkipped) {
-  LogOddsGrid grid = grid5x5();
+  common::LogOddsGrid grid = grid5x5();
   MapperOptions o = mapperOptions();
   o.min_range_m = 0.5;  // stricter than the scan's 0.1
   Mapper mapper(o);
@@ -137,7 +137,7 @@ TEST(MappingMapper, NaNAndTooShortRaysAreSkipped) {
 }
 
 TEST(MappingMapper, RaysLeavingOrStartingOffTheMapAreClipped) {
-  LogOddsGrid grid = grid5x5();
+  common::LogOddsGrid grid = grid5x5();
   MapperOptions o = mapperOptions();
   o.max_range_m = 20.0;
   Mapper mapper(o);
@@ -164,7 +164,7 @@ TEST(MappingMapper, RaysLeavingOrStartingOffTheMapAreClipped) {
 }
 
 TEST(MappingMapper, RejectsBadScansWhole) {
-  LogOddsGrid grid = grid5x5();
+  common::LogOddsGrid grid = grid5x5();
   Mapper mapper(mapperOptions());
   const std::vector<float> ranges = {1.0f, 2.0f};
   EXPECT_EQ(mapper.integrateScan({NAN, 0.5, 0.0}, ranges, 0.0, 0.1, kRangeMin, kRangeMax, &grid)
@@ -176,11 +176,11 @@ TEST(MappingMapper, RejectsBadScansWhole) {
   EXPECT_EQ(mapper.integrateScan({0.5, 0.5, 0.0}, ranges, 0.0, 0.1, kRangeMin, kRangeMax, nullptr)
                 .rays_skipped,
             2);
-  for (int8_t cell : grid.toOccupancyMap().cells) EXPECT_EQ(cell, kUnknownCell);
+  for (int8_t cell : grid.toOccupancyMap().cells) EXPECT_EQ(cell, common::kUnknownCell);
 }
 
 TEST(MappingMapper, RepeatedScansClampAtTheGridLimits) {
-  LogOddsGrid grid = grid5x5();  // clamp [-10, 10]
+  common::LogOddsGrid grid = grid5x5();  // clamp [-10, 10]
   Mapper mapper(mapperOptions());
   for (int i = 0; i < 50; ++i) {
     mapper.integrateScan({0.5, 0.5, 0.0}, {2.0f}, 0.0, 0.0, kRangeMin, kRangeMax, &grid);
@@ -188,14 +188,14 @@ TEST(MappingMapper, RepeatedScansClampAtTheGridLimits) {
   EXPECT_FLOAT_EQ(grid.at(0, 0), -10.0f);
   EXPECT_FLOAT_EQ(grid.at(1, 0), -10.0f);
   EXPECT_FLOAT_EQ(grid.at(2, 0), 10.0f);
-  EXPECT_EQ(grid.toOccupancyMap().at(2, 0), kOccupiedCell);
-  EXPECT_EQ(grid.toOccupancyMap().at(1, 0), kFreeCell);
+  EXPECT_EQ(grid.toOccupancyMap().at(2, 0), common::kOccupiedCell);
+  EXPECT_EQ(grid.toOccupancyMap().at(1, 0), common::kFreeCell);
 }
 
 // ------------------------------------------------------------------ prepared rays (LaserRays)
 
-slam::LaserRays raysOf(std::vector<slam::LaserRay> rays, int skipped = 0) {
-  slam::LaserRays r;
+common::LaserRays raysOf(std::vector<common::LaserRay> rays, int skipped = 0) {
+  common::LaserRays r;
   r.rays = std::move(rays);
   r.rays_skipped = skipped;
   return r;
@@ -205,7 +205,7 @@ slam::LaserRays raysOf(std::vector<slam::LaserRay> rays, int skipped = 0) {
 // facing +y (body x = world y, body y = -world x) and the ray starts off-centre at body
 // (0, 0.5) = world (0.5, 0.5), ending at body (2, -2.5) = world (3.5, 2.5).
 TEST(MappingMapper, IntegrateRaysMatchesLiteralTable) {
-  LogOddsGrid grid = grid5x5();
+  common::LogOddsGrid grid = grid5x5();
   MapperOptions o = mapperOptions();
   o.max_range_m = 5.0;
   Mapper mapper(o);
@@ -225,7 +225,7 @@ TEST(MappingMapper, IntegrateRaysMatchesLiteralTable) {
 }
 
 TEST(MappingMapper, IntegrateRaysNoReturnRangeLimitsAndRejection) {
-  LogOddsGrid grid = grid5x5();
+  common::LogOddsGrid grid = grid5x5();
   MapperOptions o = mapperOptions();  // max_range_m 3
   o.min_range_m = 0.5;
   Mapper mapper(o);
@@ -250,7 +250,7 @@ TEST(MappingMapper, IntegrateRaysNoReturnRangeLimitsAndRejection) {
       {0, 0, 0, 0, 0},      // row 4
   };
   expectLogOdds(grid, expected);
-  const slam::LaserRays two = raysOf({{0, 0, 1, 0, true}, {0, 0, 2, 0, true}}, 1);
+  const common::LaserRays two = raysOf({{0, 0, 1, 0, true}, {0, 0, 2, 0, true}}, 1);
   EXPECT_EQ(mapper.integrateRays({NAN, 0.0, 0.0}, two, &grid).rays_skipped, 3);
   EXPECT_EQ(mapper.integrateRays({0.5, 0.5, 0.0}, two, nullptr).rays_skipped, 3);
   expectLogOdds(grid, expected);
@@ -258,9 +258,9 @@ TEST(MappingMapper, IntegrateRaysNoReturnRangeLimitsAndRejection) {
 
 // integrateScan and ScanPreparer + integrateRays give the same map for a random scan.
 TEST(MappingMapper, IntegrateRaysAgreesWithIntegrateScan) {
-  LogOddsGridOptions go;  // 10 m x 10 m at 0.05 m around the origin
-  LogOddsGrid by_scan(go);
-  LogOddsGrid by_rays(go);
+  common::LogOddsGridOptions go;  // 10 m x 10 m at 0.05 m around the origin
+  common::LogOddsGrid by_scan(go);
+  common::LogOddsGrid by_rays(go);
   MapperOptions mo;
   mo.min_range_m = 0.2;
   Mapper mapper(mo);
@@ -281,7 +281,7 @@ TEST(MappingMapper, IntegrateRaysAgreesWithIntegrateScan) {
   const ScanIntegrationStats a =
       mapper.integrateScan(laser, scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min,
                            scan.range_max, &by_scan);
-  slam::LaserRays rays;
+  common::LaserRays rays;
   prep.prepare(scan, {}, 0.0, nullptr, &rays);
   const ScanIntegrationStats b = mapper.integrateRays(laser, rays, &by_rays);
   EXPECT_EQ(a.rays_used, b.rays_used);
@@ -297,14 +297,14 @@ TEST(MappingMapper, IntegrateRaysAgreesWithIntegrateScan) {
 }
 
 }  // namespace
-}  // namespace mbot::mapping
+}  // namespace mbot::slam
 
-namespace mbot::mapping {
+namespace mbot::slam {
 namespace {
 
 // A laser at the centre of cell (0, 2) looking along +x; a wall cell at (2, 2) seen once.
 TEST(MappingMapper, NoReturnRayStopsBeforeAKnownWall) {
-  LogOddsGrid grid = grid5x5();
+  common::LogOddsGrid grid = grid5x5();
   Mapper mapper(mapperOptions());
   const geometry::Pose2D laser{0.5, 2.5, 0.0};
   mapper.integrateScan(laser, {2.0f}, 0.0, 0.0, kRangeMin, kRangeMax, &grid);  // hit in (2, 2)
@@ -319,7 +319,7 @@ TEST(MappingMapper, NoReturnRayStopsBeforeAKnownWall) {
   EXPECT_FLOAT_EQ(grid.at(1, 2), -10.0f);  // -1 from the hit, -10 more, clamped at -10
   EXPECT_FLOAT_EQ(grid.at(0, 2), -10.0f);
   // Without the wall the same rays clear through to the end cell.
-  LogOddsGrid open = grid5x5();
+  common::LogOddsGrid open = grid5x5();
   mapper.integrateScan(laser, {kInf}, 0.0, 0.0, kRangeMin, kRangeMax, &open);
   EXPECT_FLOAT_EQ(open.at(3, 2), -1.0f);
 }
@@ -334,7 +334,7 @@ TEST(MappingMapper, ProtectedWallCellsSurviveGrazingHitRays) {
   bad.protect_log_odds = -1.0f;
   EXPECT_NE(bad.validate().find("protect_log_odds"), std::string::npos);
   for (const bool protect : {true, false}) {
-    LogOddsGrid grid = grid5x5();
+    common::LogOddsGrid grid = grid5x5();
     Mapper mapper(protect ? o : off);
     const geometry::Pose2D laser{0.5, 2.5, 0.0};
     // Two hits make (2, 2) a confirmed wall (7 > 5).
@@ -352,4 +352,4 @@ TEST(MappingMapper, ProtectedWallCellsSurviveGrazingHitRays) {
 }
 
 }  // namespace
-}  // namespace mbot::mapping
+}  // namespace mbot::slam

@@ -10,20 +10,20 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/log_odds_grid.h"
-#include "mbot_core/mapping/mapper.h"
+#include "mbot_core/common/log_odds_grid.h"
 #include "mbot_core/navigation/exploration.h"
 #include "mbot_core/navigation/motion_controller.h"
 #include "mbot_core/planning/astar_planner.h"
 #include "mbot_core/planning/obstacle_distance_grid.h"
 #include "mbot_core/planning/path_simplifier.h"
 #include "mbot_core/sim/world.h"
+#include "mbot_core/slam/mapper.h"
 
 namespace mbot::navigation {
 namespace {
 
+using common::OccupancyMap;
 using geometry::Pose2D;
-using mapping::OccupancyMap;
 
 // Rows written top (highest row) first: '.' free, '#' occupied, '?' unknown.
 OccupancyMap makeMap(const std::vector<std::string>& rows, double res = 0.1) {
@@ -31,14 +31,14 @@ OccupancyMap makeMap(const std::vector<std::string>& rows, double res = 0.1) {
   m.height = static_cast<int>(rows.size());
   m.width = static_cast<int>(rows[0].size());
   m.resolution_m = res;
-  m.cells.assign(static_cast<size_t>(m.width) * m.height, mapping::kUnknownCell);
+  m.cells.assign(static_cast<size_t>(m.width) * m.height, common::kUnknownCell);
   for (int i = 0; i < m.height; ++i) {
     const int row = m.height - 1 - i;
     for (int col = 0; col < m.width; ++col) {
       const char ch = rows[i][col];
       m.cells[static_cast<size_t>(row) * m.width + col] =
-          ch == '.' ? mapping::kFreeCell
-                    : (ch == '#' ? mapping::kOccupiedCell : mapping::kUnknownCell);
+          ch == '.' ? common::kFreeCell
+                    : (ch == '#' ? common::kOccupiedCell : common::kUnknownCell);
     }
   }
   return m;
@@ -463,7 +463,7 @@ OccupancyMap makeMaze() {
   m.width = kWorldW;
   m.height = kWorldH;
   m.resolution_m = kRes;
-  m.cells.assign(static_cast<size_t>(kWorldW) * kWorldH, mapping::kFreeCell);
+  m.cells.assign(static_cast<size_t>(kWorldW) * kWorldH, common::kFreeCell);
   auto wall = [&](int c0, int r0, int c1, int r1) {  // inclusive cell ranges
     for (int r = r0; r <= r1; ++r)
       for (int c = c0; c <= c1; ++c) m.cells[static_cast<size_t>(r) * kWorldW + c] = 100;
@@ -535,16 +535,16 @@ struct ClosedLoopResult {
 ClosedLoopResult exploreMaze(const Pose2D& home) {
   const sim::World world(makeMaze());
 
-  mapping::LogOddsGridOptions grid_options;
+  common::LogOddsGridOptions grid_options;
   grid_options.width_cells = kWorldW;
   grid_options.height_cells = kWorldH;
   grid_options.resolution_m = kRes;
   grid_options.origin_x_m = 0.0;
   grid_options.origin_y_m = 0.0;
-  mapping::LogOddsGrid grid(grid_options);
-  mapping::MapperOptions mapper_options;
+  common::LogOddsGrid grid(grid_options);
+  slam::MapperOptions mapper_options;
   mapper_options.max_range_m = 5.0;
-  mapping::Mapper mapper(mapper_options);
+  slam::Mapper mapper(mapper_options);
 
   // Fake 360-ray lidar at the robot centre, exact ranges. A hit is moved 0.01 m into the wall so
   // its end point lies in the wall cell whichever side the ray comes from (castRay returns the
@@ -708,7 +708,7 @@ ClosedLoopResult exploreMaze(const Pose2D& home) {
   const std::vector<std::pair<int, int>> reachable = reachableCells(world, c0, r0);
   const OccupancyMap map = grid.toOccupancyMap();
   int known = 0;
-  for (const auto& [c, r] : reachable) known += map.at(c, r) != mapping::kUnknownCell;
+  for (const auto& [c, r] : reachable) known += map.at(c, r) != common::kUnknownCell;
   const double coverage = static_cast<double>(known) / reachable.size();
   const double home_error = std::hypot(pose.x - home.x, pose.y - home.y);
   std::printf(

@@ -11,7 +11,7 @@
 namespace mbot::navigation {
 namespace {
 
-using mapping::OccupancyMap;
+using common::OccupancyMap;
 
 // Rows written top (highest row) first, as the map would be drawn: '.' free, '#' occupied,
 // '?' unknown.
@@ -20,14 +20,14 @@ OccupancyMap makeMap(const std::vector<std::string>& rows, double res = 0.1) {
   m.height = static_cast<int>(rows.size());
   m.width = static_cast<int>(rows[0].size());
   m.resolution_m = res;
-  m.cells.assign(static_cast<size_t>(m.width) * m.height, mapping::kUnknownCell);
+  m.cells.assign(static_cast<size_t>(m.width) * m.height, common::kUnknownCell);
   for (int i = 0; i < m.height; ++i) {
     const int row = m.height - 1 - i;
     for (int col = 0; col < m.width; ++col) {
       const char ch = rows[i][col];
       m.cells[static_cast<size_t>(row) * m.width + col] =
-          ch == '.' ? mapping::kFreeCell
-                    : (ch == '#' ? mapping::kOccupiedCell : mapping::kUnknownCell);
+          ch == '.' ? common::kFreeCell
+                    : (ch == '#' ? common::kOccupiedCell : common::kUnknownCell);
     }
   }
   return m;

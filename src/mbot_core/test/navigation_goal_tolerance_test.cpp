@@ -1,19 +1,19 @@
 #include <gtest/gtest.h>
 
-#include "mbot_core/mapping/occupancy_map.h"
-#include "mbot_core/navigation/goal_tolerance.h"
+#include "mbot_core/common/occupancy_map.h"
+#include "mbot_core/planning/goal_tolerance.h"
 
 namespace mbot::navigation {
 namespace {
 
 // 20 x 10 free map at 0.1 m (origin 0, 0) with a wall along column 5 (x in [0.5, 0.6)).
 planning::ObstacleDistanceGrid wallGrid() {
-  mapping::OccupancyMap map;
+  common::OccupancyMap map;
   map.width = 20;
   map.height = 10;
   map.resolution_m = 0.1;
-  map.cells.assign(200, mapping::kFreeCell);
-  for (int row = 0; row < 10; ++row) map.cells[row * 20 + 5] = mapping::kOccupiedCell;
+  map.cells.assign(200, common::kFreeCell);
+  for (int row = 0; row < 10; ++row) map.cells[row * 20 + 5] = common::kOccupiedCell;
   planning::ObstacleDistanceOptions o;
   o.unknown_is_obstacle = true;
   return planning::ObstacleDistanceGrid(map, o);

@@ -33,11 +33,11 @@ std::array<double, 36> cov(double std_x, double std_y, double std_yaw) {
   return c;
 }
 
-mapping::OccupancyMap map4x4() {  // x, y in [0, 4]
-  mapping::OccupancyMap m;
+common::OccupancyMap map4x4() {  // x, y in [0, 4]
+  common::OccupancyMap m;
   m.width = m.height = 80;
   m.resolution_m = 0.05;
-  m.cells.assign(80 * 80, mapping::kFreeCell);
+  m.cells.assign(80 * 80, common::kFreeCell);
   return m;
 }
 

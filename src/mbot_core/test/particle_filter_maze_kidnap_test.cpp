@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "mbot_core/common/map_io.h"
+#include "mbot_core/common/random.h"
 #include "mbot_core/geometry/angles.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/map_io.h"
-#include "mbot_core/sim/random.h"
 #include "mbot_core/sim/world.h"
 #include "mbot_core/slam/slam_system.h"
 
@@ -34,14 +34,14 @@ std::string mazeYaml() {
   return (file.parent_path() / "../../mbot_sim/worlds/maze.yaml").lexically_normal().string();
 }
 
-LaserRays scanAt(const sim::World& world, const Pose2D& pose, std::mt19937_64& rng) {
-  LaserRays scan;
+common::LaserRays scanAt(const sim::World& world, const Pose2D& pose, std::mt19937_64& rng) {
+  common::LaserRays scan;
   for (int i = 0; i < 360; ++i) {
     const double a = -M_PI + 2.0 * M_PI * i / 360.0;
     double r = world.castRay(pose.x, pose.y, pose.theta + a, 12.0);
-    if (r < 0.15 || sim::uniform01(rng) < 0.01) continue;  // too close / dropout
-    r += (0.005 + 0.005 * r) * sim::gaussian(rng);
-    LaserRay ray;
+    if (r < 0.15 || common::uniform01(rng) < 0.01) continue;  // too close / dropout
+    r += (0.005 + 0.005 * r) * common::gaussian(rng);
+    common::LaserRay ray;
     ray.hit = r < 5.0;  // the node's max_range_m
     if (!ray.hit) r = 5.0;
     ray.end_x = static_cast<float>(r * std::cos(a));
@@ -60,7 +60,7 @@ struct Trial {
   double t = 0.0;
 
   Trial(const SlamSystemOptions& o, const sim::World& w, uint64_t seed)
-      : system(o, seed), world(w), rng(sim::deriveSeed(seed, 99)) {}
+      : system(o, seed), world(w), rng(common::deriveSeed(seed, 99)) {}
 
   // Seconds until the error fell under 0.1 m to stay there for 2 s, or -1 after window_s.
   double run(double window_s) {
@@ -70,8 +70,9 @@ struct Trial {
     while (t < start + window_s) {
       t += dt;
       truth.theta = geometry::wrapAngle(truth.theta + dt);
-      odom = geometry::compose(odom, Pose2D{0.001 * sim::gaussian(rng), 0.001 * sim::gaussian(rng),
-                                            dt * (1.0 + 0.02 * sim::gaussian(rng))});
+      odom = geometry::compose(odom,
+                               Pose2D{0.001 * common::gaussian(rng), 0.001 * common::gaussian(rng),
+                                      dt * (1.0 + 0.02 * common::gaussian(rng))});
       const SlamUpdate u = system.update(odom, scanAt(world, truth, rng));
       if (std::hypot(u.pose.x - truth.x, u.pose.y - truth.y) < 0.1) {
         if (good_since < 0.0) good_since = t;
@@ -85,11 +86,11 @@ struct Trial {
 };
 
 TEST(ParticleFilterMazeKidnap, EveryKidnapOfTheRostestRecoversWithin15sOver12Seeds) {
-  mapping::OccupancyMap map;
+  common::OccupancyMap map;
   std::string error;
   const std::string yaml = mazeYaml();
   if (!fs::exists(yaml)) GTEST_SKIP() << "maze world absent: " << yaml;
-  ASSERT_TRUE(mapping::loadMap(yaml, &map, &error)) << error;
+  ASSERT_TRUE(common::loadMap(yaml, &map, &error)) << error;
   const sim::World world(map);
   // mbot_slam.yaml's localization settings.
   SlamSystemOptions o;

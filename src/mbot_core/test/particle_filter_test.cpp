@@ -7,9 +7,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "mbot_core/common/random.h"
 #include "mbot_core/geometry/angles.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/sim/random.h"
 #include "mbot_core/sim/world.h"
 #include "mbot_core/slam/sensor_model.h"
 #include "mcl_test_worlds.h"
@@ -35,13 +35,13 @@ TEST(ParticleFilterResample, CopiesAreProportionalToWeightsWithinOne) {
     std::vector<double> w(n);
     double total = 0.0;
     for (double& x : w) {
-      x = (rng() % 4 == 0) ? 0.0 : sim::uniform01(rng);
+      x = (rng() % 4 == 0) ? 0.0 : common::uniform01(rng);
       total += x;
     }
     if (total == 0.0) w[0] = total = 1.0;
     for (double& x : w) x /= total;
     std::vector<int> idx;
-    lowVarianceResampleIndices(w, count, sim::uniform01(rng), &idx);
+    lowVarianceResampleIndices(w, count, common::uniform01(rng), &idx);
     ASSERT_EQ(idx.size(), count);
     std::vector<int> copies(n, 0);
     for (size_t m = 0; m < count; ++m) {
@@ -139,10 +139,10 @@ TEST(ParticleFilter, UniformInitializationCoversOnlyFreeCells) {
   o.num_particles = 5000;
   ParticleFilter pf(o, 4);
   EXPECT_FALSE(pf.initializeUniform());  // no free space yet
-  mapping::OccupancyMap map = mcl_test::asymmetricRoom();
+  common::OccupancyMap map = mcl_test::asymmetricRoom();
   map.origin_x_m = -3.0;
   map.origin_y_m = 1.0;
-  map.cells[map.width * 10 + 10] = mapping::kUnknownCell;
+  map.cells[map.width * 10 + 10] = common::kUnknownCell;
   const sim::World world(map);
   const size_t free = pf.setFreeSpace(map);
   size_t expected_free = 0;
@@ -163,7 +163,7 @@ TEST(ParticleFilter, UniformInitializationCoversOnlyFreeCells) {
 }
 
 TEST(ParticleFilter, SkipsUpdatesWithoutMotionExceptTheFirst) {
-  const mapping::OccupancyMap map = mcl_test::asymmetricRoom();
+  const common::OccupancyMap map = mcl_test::asymmetricRoom();
   const sim::World world(map);
   GaussianLikelihoodField model{GaussianLikelihoodFieldOptions{}};
   model.setMap(map);
@@ -172,7 +172,7 @@ TEST(ParticleFilter, SkipsUpdatesWithoutMotionExceptTheFirst) {
   ParticleFilter pf(o, 5);
   const Pose2D truth{1.0, 1.0, 0.0};
   pf.initializeAroundPose(truth, 0.1, 0.1, 0.1);
-  const LaserRays scan = mcl_test::simulateScan(world, truth);
+  const common::LaserRays scan = mcl_test::simulateScan(world, truth);
   UpdateResult r = pf.update({0, 0, 0}, scan, model);  // first: forced
   EXPECT_TRUE(r.updated);
   EXPECT_FALSE(r.moved);
@@ -200,7 +200,7 @@ TEST(ParticleFilter, SkipsUpdatesWithoutMotionExceptTheFirst) {
 }
 
 TEST(ParticleFilter, EssRatioControlsResampling) {
-  const mapping::OccupancyMap map = mcl_test::asymmetricRoom();
+  const common::OccupancyMap map = mcl_test::asymmetricRoom();
   const sim::World world(map);
   GaussianLikelihoodField model{GaussianLikelihoodFieldOptions{}};
   model.setMap(map);
@@ -309,7 +309,7 @@ void driveLoop(Drive* d, int steps, double* worst_after = nullptr, int settle = 
 }
 
 void trackingConverges(const LikelihoodField& model, const char* name) {
-  const mapping::OccupancyMap map = mcl_test::asymmetricRoom();
+  const common::OccupancyMap map = mcl_test::asymmetricRoom();
   const sim::World world(map);
   ParticleFilterOptions o;
   o.num_particles = 1000;
@@ -329,7 +329,7 @@ void trackingConverges(const LikelihoodField& model, const char* name) {
 TEST(ParticleFilterConvergence, TrackingFromAWrongPoseGaussian) {
   GaussianLikelihoodField model{GaussianLikelihoodFieldOptions{}};
   model.setMap(mcl_test::asymmetricRoom());
-  trackingConverges(model, "gaussian");
+  trackingConverges(model, "common::gaussian");
 }
 
 TEST(ParticleFilterConvergence, TrackingFromAWrongPoseSimplified) {
@@ -339,7 +339,7 @@ TEST(ParticleFilterConvergence, TrackingFromAWrongPoseSimplified) {
 }
 
 TEST(ParticleFilterConvergence, GlobalLocalizationFromUniform) {
-  const mapping::OccupancyMap map = mcl_test::asymmetricRoom();
+  const common::OccupancyMap map = mcl_test::asymmetricRoom();
   const sim::World world(map);
   GaussianLikelihoodFieldOptions mo;
   mo.rays.ray_stride = 4;
@@ -361,7 +361,7 @@ TEST(ParticleFilterConvergence, GlobalLocalizationFromUniform) {
 }
 
 TEST(ParticleFilterConvergence, KidnappedRobotRecoversWithAugmentedMcl) {
-  const mapping::OccupancyMap map = mcl_test::asymmetricRoom();
+  const common::OccupancyMap map = mcl_test::asymmetricRoom();
   const sim::World world(map);
   GaussianLikelihoodFieldOptions mo;
   mo.rays.ray_stride = 4;
@@ -398,7 +398,7 @@ TEST(ParticleFilterConvergence, KidnappedRobotRecoversWithAugmentedMcl) {
 
 // The lost-robot search (ParticleFilter file comment, step 7).
 TEST(ParticleFilterSearch, FitIsHighWhileTrackingAndTheSearchFindsAKidnappedRobot) {
-  const mapping::OccupancyMap map = mcl_test::asymmetricRoom();
+  const common::OccupancyMap map = mcl_test::asymmetricRoom();
   const sim::World world(map);
   SimplifiedLikelihoodFieldOptions mo;
   mo.rays.interpolate = true;
@@ -440,7 +440,7 @@ TEST(ParticleFilterSearch, FitIsHighWhileTrackingAndTheSearchFindsAKidnappedRobo
 }
 
 TEST(ParticleFilterSearch, OffWithLostFitZeroOrNoCandidates) {
-  const mapping::OccupancyMap map = mcl_test::asymmetricRoom();
+  const common::OccupancyMap map = mcl_test::asymmetricRoom();
   const sim::World world(map);
   SimplifiedLikelihoodField model{SimplifiedLikelihoodFieldOptions{}};
   model.setMap(map);
@@ -488,7 +488,7 @@ TEST(ParticleFilterSearch, ValidateNamesTheBadField) {
 }
 
 TEST(ParticleFilterConvergence, PlainMclInjectsNothing) {
-  const mapping::OccupancyMap map = mcl_test::asymmetricRoom();
+  const common::OccupancyMap map = mcl_test::asymmetricRoom();
   const sim::World world(map);
   GaussianLikelihoodField model{GaussianLikelihoodFieldOptions{}};
   model.setMap(map);
@@ -510,7 +510,7 @@ TEST(ParticleFilterConvergence, PlainMclInjectsNothing) {
 }
 
 TEST(ParticleFilterConvergence, SameSeedSameResult) {
-  const mapping::OccupancyMap map = mcl_test::asymmetricRoom();
+  const common::OccupancyMap map = mcl_test::asymmetricRoom();
   const sim::World world(map);
   GaussianLikelihoodField model{GaussianLikelihoodFieldOptions{}};
   model.setMap(map);

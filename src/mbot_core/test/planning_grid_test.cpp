@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/planning/astar_planner.h"
 #include "mbot_core/planning/obstacle_distance_grid.h"
 #include "mbot_core/planning/path_simplifier.h"
@@ -16,7 +16,7 @@
 namespace mbot::planning {
 namespace {
 
-using mapping::OccupancyMap;
+using common::OccupancyMap;
 
 constexpr double kSqrt2 = 1.4142135623730951;
 
@@ -27,14 +27,14 @@ OccupancyMap drawMap(const std::vector<std::string>& rows, double resolution_m =
   m.height = static_cast<int>(rows.size());
   m.width = static_cast<int>(rows.front().size());
   m.resolution_m = resolution_m;
-  m.cells.assign(static_cast<size_t>(m.width) * m.height, mapping::kFreeCell);
+  m.cells.assign(static_cast<size_t>(m.width) * m.height, common::kFreeCell);
   for (int line = 0; line < m.height; ++line) {
     const int row = m.height - 1 - line;
     for (int col = 0; col < m.width; ++col) {
       const char ch = rows[line][col];
-      int8_t v = mapping::kFreeCell;
-      if (ch == '#') v = mapping::kOccupiedCell;
-      if (ch == '?') v = mapping::kUnknownCell;
+      int8_t v = common::kFreeCell;
+      if (ch == '#') v = common::kOccupiedCell;
+      if (ch == '?') v = common::kUnknownCell;
       if (ch >= '1' && ch <= '9') v = static_cast<int8_t>((ch - '0') * 10);
       m.cells[static_cast<size_t>(row) * m.width + col] = v;
     }
@@ -47,9 +47,9 @@ OccupancyMap randomMap(std::mt19937* rng, int w, int h, double density, double r
   m.width = w;
   m.height = h;
   m.resolution_m = res;
-  m.cells.assign(static_cast<size_t>(w) * h, mapping::kFreeCell);
+  m.cells.assign(static_cast<size_t>(w) * h, common::kFreeCell);
   std::bernoulli_distribution occ(density);
-  for (auto& c : m.cells) c = occ(*rng) ? mapping::kOccupiedCell : mapping::kFreeCell;
+  for (auto& c : m.cells) c = occ(*rng) ? common::kOccupiedCell : common::kFreeCell;
   return m;
 }
 
@@ -143,7 +143,7 @@ TEST(PlanningDistanceGrid, CappedAtMaxDistanceAlsoWithoutObstacles) {
   OccupancyMap m = drawMap({"..........", "..........", ".........."}, 0.1);
   const ObstacleDistanceGrid empty = grid(m, 0.35);
   for (float d : empty.distancesM()) EXPECT_FLOAT_EQ(d, 0.35f);
-  m.cells[0] = mapping::kOccupiedCell;  // (0, 0)
+  m.cells[0] = common::kOccupiedCell;  // (0, 0)
   const ObstacleDistanceGrid one = grid(m, 0.35);
   EXPECT_NEAR(one.distanceM(3, 0), 0.3, 1e-6);  // exact below the cap
   EXPECT_FLOAT_EQ(one.distanceM(4, 0), 0.35f);  // 0.4 capped
@@ -339,7 +339,7 @@ TEST(PlanningAStar, TypedFailures) {
 
 TEST(PlanningAStar, ExpansionLimitTimesOutAndUnlimitedSucceeds) {
   OccupancyMap m = drawMap(std::vector<std::string>(30, std::string(30, '.')));
-  for (int row = 0; row < 28; ++row) m.cells[row * 30 + 15] = mapping::kOccupiedCell;
+  for (int row = 0; row < 28; ++row) m.cells[row * 30 + 15] = common::kOccupiedCell;
   AStarOptions o = AStarOptions::pureGrid();
   o.max_expansions = 20;
   PlannerFixture limited(m, o);
@@ -478,7 +478,7 @@ TEST(PlanningAStar, ObstacleCostOptimalAndClearanceRespectedOnRandomGrids) {
 TEST(PlanningAStar, ClearanceMakesCellsNearWallsImpassable) {
   // 0.05 m cells, a wall along row 0; clearance 0.1 m = 2 cells: rows 0 (wall) and 1 are out.
   OccupancyMap m = drawMap(std::vector<std::string>(8, std::string(20, '.')), 0.05);
-  for (int col = 0; col < 20; ++col) m.cells[col] = mapping::kOccupiedCell;
+  for (int col = 0; col < 20; ++col) m.cells[col] = common::kOccupiedCell;
   AStarOptions o;
   PlannerFixture f(m, o);
   EXPECT_EQ(f.planner.plan(Cell{2, 1}, Cell{15, 5}).status, PlanStatus::kStartInObstacle);

@@ -13,9 +13,9 @@ namespace mbot::planning {
 namespace {
 
 namespace fs = std::filesystem;
-using mapping::kFreeCell;
-using mapping::kOccupiedCell;
-using mapping::OccupancyMap;
+using common::kFreeCell;
+using common::kOccupiedCell;
+using common::OccupancyMap;
 
 // 4 x 3: row 0 ".@G.", row 1 "S..T", row 2 "O.W.".
 const char kMap[] =

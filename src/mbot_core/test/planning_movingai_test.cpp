@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/planning/astar_planner.h"
 #include "mbot_core/planning/movingai.h"
 #include "mbot_core/planning/obstacle_distance_grid.h"
@@ -41,7 +41,7 @@ std::string movingAiDir() {
 // expects each optimal. Skips the calling test when the map file is absent.
 void expectOptimal(const std::string& map_rel, size_t stride) {
   const std::string map_file = movingAiDir() + "/" + map_rel;
-  mapping::OccupancyMap map;
+  common::OccupancyMap map;
   std::string error;
   if (!loadMovingAiMap(map_file, &map, &error)) {
     GTEST_SKIP() << "Moving AI dataset not found (" << error

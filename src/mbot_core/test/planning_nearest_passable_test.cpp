@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/planning/nearest_passable.h"
 
 namespace mbot::planning {
@@ -8,12 +8,12 @@ namespace {
 
 // 20 x 10 free map at 0.1 m with a wall along column 5 (rows 0..9).
 ObstacleDistanceGrid wallGrid() {
-  mapping::OccupancyMap map;
+  common::OccupancyMap map;
   map.width = 20;
   map.height = 10;
   map.resolution_m = 0.1;
-  map.cells.assign(200, mapping::kFreeCell);
-  for (int row = 0; row < 10; ++row) map.cells[row * 20 + 5] = mapping::kOccupiedCell;
+  map.cells.assign(200, common::kFreeCell);
+  for (int row = 0; row < 10; ++row) map.cells[row * 20 + 5] = common::kOccupiedCell;
   ObstacleDistanceOptions o;
   o.unknown_is_obstacle = true;
   return ObstacleDistanceGrid(map, o);

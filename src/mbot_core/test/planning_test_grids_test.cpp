@@ -15,9 +15,9 @@
 namespace mbot::planning {
 namespace {
 
-using mapping::kFreeCell;
-using mapping::kOccupiedCell;
-using mapping::OccupancyMap;
+using common::kFreeCell;
+using common::kOccupiedCell;
+using common::OccupancyMap;
 
 TEST(PlanningTestGrids, SixDeterministicTenMetreGrids) {
   const std::vector<TestGrid> a = makeTestGrids();

@@ -24,7 +24,7 @@ using geometry::Pose2D;
 struct LoopRun {
   std::vector<Pose2D> truth;
   std::vector<Pose2D> frontend;
-  std::vector<LaserRays> scans;
+  std::vector<common::LaserRays> scans;
 };
 
 LoopRun driveLoop(double heading_bias_per_step, uint64_t seed) {
@@ -67,7 +67,7 @@ double maxError(const std::vector<Pose2D>& a, const std::vector<Pose2D>& truth) 
 
 // Occupied cells of a map that are more than 0.15 m from any wall of the world: misplaced
 // (doubled) walls.
-int misplacedWallCells(const mapping::LogOddsGrid& grid, const sim::World& world) {
+int misplacedWallCells(const common::LogOddsGrid& grid, const sim::World& world) {
   int bad = 0;
   for (int r = 0; r < grid.height(); ++r) {
     for (int c = 0; c < grid.width(); ++c) {
@@ -102,7 +102,7 @@ TEST(PoseGraphBackend, KeyframesFollowTheMotionThresholds) {
   o.keyframe_min_dist_m = 0.5;
   o.keyframe_min_angle_rad = 1.0;
   PoseGraphBackend b(o);
-  LaserRays none;
+  common::LaserRays none;
   EXPECT_TRUE(b.addScan(0.0, {0, 0, 0}, none).keyframe);
   EXPECT_FALSE(b.addScan(0.1, {0.3, 0, 0}, none).keyframe);
   EXPECT_TRUE(b.addScan(0.2, {0.6, 0, 0}, none).keyframe);
@@ -147,14 +147,14 @@ TEST(PoseGraphBackend, ClosingTheLoopCorrectsTheDriftAndTheMap) {
 
   // The rebuilt map has far fewer walls where the world has none; the front end's poses draw
   // the closing corridor's walls twice.
-  mapping::LogOddsGridOptions grid;
+  common::LogOddsGridOptions grid;
   grid.width_cells = grid.height_cells = 480;
   grid.origin_x_m = grid.origin_y_m = -2.0;
-  mapping::MapperOptions mapper;
+  slam::MapperOptions mapper;
   mapper.max_range_m = 10.0;
   const auto rebuilt = backend.rebuildMap(grid, mapper);
-  mapping::LogOddsGrid frontend_map(grid);
-  mapping::Mapper m(mapper);
+  common::LogOddsGrid frontend_map(grid);
+  slam::Mapper m(mapper);
   for (size_t i = 0; i < backend.keyframes().size(); ++i) {
     m.integrateRays(backend.keyframes()[i].frontend_pose, backend.keyframes()[i].rays,
                     &frontend_map);

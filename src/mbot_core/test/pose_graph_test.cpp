@@ -6,9 +6,9 @@
 #include <random>
 #include <vector>
 
+#include "mbot_core/common/random.h"
 #include "mbot_core/geometry/angles.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/sim/random.h"
 
 namespace mbot::slam {
 namespace {
@@ -77,8 +77,8 @@ SquareLoop makeSquareLoop(double heading_bias_rad, uint64_t seed) {
       const Pose2D step{0.5, 0.0, turn ? M_PI / 2 : 0.0};
       p = compose(p, step);
       s.truth.push_back(p);
-      s.odom_steps.push_back({step.x + 0.01 * sim::gaussian(rng), 0.01 * sim::gaussian(rng),
-                              step.theta + heading_bias_rad + 0.002 * sim::gaussian(rng)});
+      s.odom_steps.push_back({step.x + 0.01 * common::gaussian(rng), 0.01 * common::gaussian(rng),
+                              step.theta + heading_bias_rad + 0.002 * common::gaussian(rng)});
     }
   }
   return s;

@@ -9,26 +9,26 @@
 #include <random>
 #include <vector>
 
+#include "mbot_core/common/laser_rays.h"
+#include "mbot_core/common/occupancy_map.h"
+#include "mbot_core/common/random.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/occupancy_map.h"
-#include "mbot_core/sim/random.h"
 #include "mbot_core/sim/world.h"
-#include "mbot_core/slam/laser_rays.h"
 #include "mbot_core/slam/scan_matcher.h"
 
 namespace mbot::test_worlds {
 
 inline sim::World loopHall() {
-  mapping::OccupancyMap m;
+  common::OccupancyMap m;
   const double res = 0.05;
   m.width = m.height = 400;  // 20 m
   m.resolution_m = res;
-  m.cells.assign(static_cast<std::size_t>(m.width) * m.height, mapping::kFreeCell);
+  m.cells.assign(static_cast<std::size_t>(m.width) * m.height, common::kFreeCell);
   auto box = [&](double x0, double y0, double x1, double y1) {
     for (int r = static_cast<int>(y0 / res); r < static_cast<int>(y1 / res); ++r) {
       for (int c = static_cast<int>(x0 / res); c < static_cast<int>(x1 / res); ++c) {
         if (c >= 0 && r >= 0 && c < m.width && r < m.height) {
-          m.cells[static_cast<std::size_t>(r) * m.width + c] = mapping::kOccupiedCell;
+          m.cells[static_cast<std::size_t>(r) * m.width + c] = common::kOccupiedCell;
         }
       }
     }
@@ -65,16 +65,16 @@ inline sim::World loopHall() {
 
 // A 360-ray scan from `pose` (laser at the body origin), range limit max_range_m, Gaussian
 // range noise noise_m. Rays that hit nothing are no-return rays to max_range_m.
-inline slam::LaserRays castScan(const sim::World& world, const geometry::Pose2D& pose,
-                                double max_range_m, double noise_m, std::mt19937_64& rng,
-                                int num_rays = 360) {
-  slam::LaserRays rays;
+inline common::LaserRays castScan(const sim::World& world, const geometry::Pose2D& pose,
+                                  double max_range_m, double noise_m, std::mt19937_64& rng,
+                                  int num_rays = 360) {
+  common::LaserRays rays;
   for (int i = 0; i < num_rays; ++i) {
     const double bearing = -M_PI + i * 2 * M_PI / num_rays;
     double r = world.castRay(pose.x, pose.y, pose.theta + bearing, max_range_m);
-    slam::LaserRay ray;
+    common::LaserRay ray;
     ray.hit = r < max_range_m;
-    if (ray.hit) r += noise_m * sim::gaussian(rng);
+    if (ray.hit) r += noise_m * common::gaussian(rng);
     ray.end_x = static_cast<float>(r * std::cos(bearing));
     ray.end_y = static_cast<float>(r * std::sin(bearing));
     rays.rays.push_back(ray);
@@ -83,11 +83,11 @@ inline slam::LaserRays castScan(const sim::World& world, const geometry::Pose2D&
 }
 
 // The hit points of a scan in its body frame, moved by `pose` (identity = body frame).
-inline std::vector<slam::Point2> hitPoints(const slam::LaserRays& rays,
+inline std::vector<slam::Point2> hitPoints(const common::LaserRays& rays,
                                            const geometry::Pose2D& pose = {}) {
   std::vector<slam::Point2> out;
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-  for (const slam::LaserRay& r : rays.rays) {
+  for (const common::LaserRay& r : rays.rays) {
     if (!r.hit) continue;
     out.push_back({pose.x + c * r.end_x - s * r.end_y, pose.y + s * r.end_x + c * r.end_y});
   }

@@ -52,8 +52,8 @@ TEST(ScanMatcher, FindsAKnownOffsetFromAFarGuess) {
   std::mt19937_64 rng(3);
   const Pose2D a{3.0, 3.0, 0.1};
   const Pose2D b{3.4, 3.1, 0.25};
-  const LaserRays ra = test_worlds::castScan(world, a, 12.0, 0.01, rng);
-  const LaserRays rb = test_worlds::castScan(world, b, 12.0, 0.01, rng);
+  const common::LaserRays ra = test_worlds::castScan(world, a, 12.0, 0.01, rng);
+  const common::LaserRays rb = test_worlds::castScan(world, b, 12.0, 0.01, rng);
   ScanMatcher m({});
   m.setReference(test_worlds::hitPoints(ra));
   const Pose2D truth = geometry::between(a, b);
@@ -74,8 +74,8 @@ TEST(ScanMatcher, SameResultAsAnExhaustiveSearchOnSmallWindows) {
   // coarse_factor 1 makes every bound exact: the same optimum must come out.
   const sim::World world = test_worlds::loopHall();
   std::mt19937_64 rng(4);
-  const LaserRays ra = test_worlds::castScan(world, {16, 4, 1.0}, 10.0, 0.01, rng);
-  const LaserRays rb = test_worlds::castScan(world, {16.2, 4.3, 1.1}, 10.0, 0.01, rng);
+  const common::LaserRays ra = test_worlds::castScan(world, {16, 4, 1.0}, 10.0, 0.01, rng);
+  const common::LaserRays rb = test_worlds::castScan(world, {16.2, 4.3, 1.1}, 10.0, 0.01, rng);
   const Pose2D truth = geometry::between({16, 4, 1.0}, {16.2, 4.3, 1.1});
   ScanMatcherOptions exhaustive;
   exhaustive.coarse_factor = 1;
@@ -97,10 +97,10 @@ TEST(ScanMatcher, SameResultAsAnExhaustiveSearchOnSmallWindows) {
 TEST(ScanMatcher, AWrongPlaceScoresBelowTheAcceptanceThreshold) {
   const sim::World world = test_worlds::loopHall();
   std::mt19937_64 rng(5);
-  const LaserRays here = test_worlds::castScan(world, {3, 3, 0}, 12.0, 0.01, rng);
-  const LaserRays same = test_worlds::castScan(world, {3.2, 3.1, 0.05}, 12.0, 0.01, rng);
+  const common::LaserRays here = test_worlds::castScan(world, {3, 3, 0}, 12.0, 0.01, rng);
+  const common::LaserRays same = test_worlds::castScan(world, {3.2, 3.1, 0.05}, 12.0, 0.01, rng);
   // The opposite corner: corridors of the same width, different boxes.
-  const LaserRays elsewhere = test_worlds::castScan(world, {17, 17, M_PI}, 12.0, 0.01, rng);
+  const common::LaserRays elsewhere = test_worlds::castScan(world, {17, 17, M_PI}, 12.0, 0.01, rng);
   ScanMatcher m({});
   m.setReference(test_worlds::hitPoints(here));
   const double threshold = 0.55;

@@ -15,7 +15,7 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr double kTol = 1e-5;  // rays are stored as float
 
-void expectRay(const LaserRay& r, double ox, double oy, double ex, double ey, bool hit) {
+void expectRay(const common::LaserRay& r, double ox, double oy, double ex, double ey, bool hit) {
   EXPECT_NEAR(r.origin_x, ox, kTol);
   EXPECT_NEAR(r.origin_y, oy, kTol);
   EXPECT_NEAR(r.end_x, ex, kTol);
@@ -67,7 +67,7 @@ TEST(SlamScanPreparation, RangeRulesMatchTheMapper) {
   const ScanPreparer prep(o);
   // All rays along +x (increment 0).
   const LaserScan s = scanOf({2.0f, kInf, 12.0f, 4.5f, 3.0f, kNaN, -kInf, 0.3f, 0.05f}, 0.0, 0.0);
-  LaserRays out;
+  common::LaserRays out;
   out.rays.resize(50);  // replaced, not appended to
   const ScanPreparationStats st = prep.prepare(s, {}, 10.0, nullptr, &out);
   EXPECT_EQ(st.deskew, DeskewStatus::kOff);
@@ -83,7 +83,7 @@ TEST(SlamScanPreparation, RangeRulesMatchTheMapper) {
   expectRay(out.rays[3], 0, 0, 3.0, 0, false);  // beyond max_range_m
   expectRay(out.rays[4], 0, 0, 3.0, 0, true);   // exactly max_range_m is still a hit
   // The one-shot form gives the same.
-  LaserRays again;
+  common::LaserRays again;
   EXPECT_EQ(prepareScan(s, {}, 10.0, nullptr, o, &again).rays_hit, 2);
   ASSERT_EQ(again.rays.size(), 5u);
   EXPECT_EQ(again.rays[3].end_x, out.rays[3].end_x);
@@ -104,7 +104,7 @@ TEST(SlamScanPreparation, MountAndClockwiseIncrement) {
   const ScanPreparer prep(ScanPreparationOptions{});
   const Pose2D mount{0.1, 0.02, M_PI};
   const LaserScan s = scanOf({1.0f, 2.0f, 0.5f}, M_PI, -M_PI / 2.0);
-  LaserRays out;
+  common::LaserRays out;
   prep.prepare(s, mount, 10.0, nullptr, &out);
   ASSERT_EQ(out.rays.size(), 3u);
   expectRay(out.rays[0], 0.1, 0.02, 1.1, 0.02, true);        // ahead
@@ -114,7 +114,7 @@ TEST(SlamScanPreparation, MountAndClockwiseIncrement) {
 
 TEST(SlamScanPreparation, BadScansAreRejectedWhole) {
   const ScanPreparer prep(ScanPreparationOptions{});
-  LaserRays out;
+  common::LaserRays out;
   LaserScan s = scanOf({1.0f, 2.0f}, 0.0, 0.1);
   s.angle_increment = std::nan("");
   ScanPreparationStats st = prep.prepare(s, {}, 10.0, nullptr, &out);
@@ -143,7 +143,7 @@ TEST(SlamScanPreparation, DeskewHandChecked) {
   s.time_increment = 0.5;
   const Pose2D mount{0.1, 0.0, M_PI};
   const ScanPreparer prep(ScanPreparationOptions{});
-  LaserRays out;
+  common::LaserRays out;
   ScanPreparationStats st = prep.prepare(s, mount, 1.0, &odom, &out);
   EXPECT_EQ(st.deskew, DeskewStatus::kApplied);
   EXPECT_EQ(st.rays_outside_history, 0);
@@ -183,7 +183,7 @@ TEST(SlamScanPreparation, DeskewRotationAndReferenceTime) {
   s.stamp_s = 0.0;
   s.time_increment = 1.0;
   const ScanPreparer prep(ScanPreparationOptions{});
-  LaserRays out;
+  common::LaserRays out;
   // Reference = last ray (the node's convention): ray 0 was fired a quarter turn earlier,
   // i.e. to the body's right now.
   ASSERT_TRUE(prep.prepare(s, {}, latestRayTime(s), &odom, &out).deskewApplied());
@@ -211,14 +211,14 @@ TEST(SlamScanPreparation, RaysOutsideTheHistory) {
   LaserScan s = scanOf({1.0f, 1.0f, 1.0f, kNaN}, 0.0, 0.0);
   s.stamp_s = 0.5;
   s.time_increment = 0.5;
-  LaserRays out;
+  common::LaserRays out;
   // Default: fall back to no de-skew for the whole scan.
   ScanPreparationStats st = ScanPreparer(ScanPreparationOptions{}).prepare(s, {}, 1.0, &odom, &out);
   EXPECT_EQ(st.deskew, DeskewStatus::kOutsideHistory);
   EXPECT_EQ(st.rays_outside_history, 1);
   ASSERT_EQ(out.rays.size(), 3u);
   EXPECT_EQ(out.rays_skipped, 1);
-  for (const LaserRay& r : out.rays) expectRay(r, 0, 0, 1, 0, true);
+  for (const common::LaserRay& r : out.rays) expectRay(r, 0, 0, 1, 0, true);
   // kSkipRays: the covered rays are de-skewed, the other one dropped.
   ScanPreparationOptions o;
   o.out_of_history = OutOfHistoryPolicy::kSkipRays;

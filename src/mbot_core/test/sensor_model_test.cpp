@@ -7,8 +7,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "mbot_core/mapping/log_odds_grid.h"
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/distance_transform.h"
+#include "mbot_core/common/log_odds_grid.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/sim/world.h"
 #include "mbot_core/slam/likelihood_field.h"
 #include "mcl_test_worlds.h"
@@ -18,10 +19,10 @@ namespace {
 
 using geometry::Pose2D;
 
-LaserRays raysTo(const std::vector<std::pair<float, float>>& ends, bool hit = true) {
-  LaserRays rays;
+common::LaserRays raysTo(const std::vector<std::pair<float, float>>& ends, bool hit = true) {
+  common::LaserRays rays;
   for (const auto& [x, y] : ends) {
-    LaserRay r;
+    common::LaserRay r;
     r.end_x = x;
     r.end_y = y;
     r.hit = hit;
@@ -30,20 +31,20 @@ LaserRays raysTo(const std::vector<std::pair<float, float>>& ends, bool hit = tr
   return rays;
 }
 
-PreparedScan prepared(const LaserRays& rays, const RaySelectionOptions& o = {}) {
+PreparedScan prepared(const common::LaserRays& rays, const RaySelectionOptions& o = {}) {
   PreparedScan scan;
   prepareScan(rays, o, &scan);
   return scan;
 }
 
-mapping::LogOddsGrid tinyGrid() {
-  mapping::LogOddsGridOptions o;
+common::LogOddsGrid tinyGrid() {
+  common::LogOddsGridOptions o;
   o.width_cells = 5;
   o.height_cells = 5;
   o.resolution_m = 1.0;
   o.origin_x_m = 0.0;
   o.origin_y_m = 0.0;
-  mapping::LogOddsGrid grid(o);
+  common::LogOddsGrid grid(o);
   grid.update(2, 2, 3.5f);   // occupied
   grid.update(4, 4, 2.0f);   // occupied, weaker
   grid.update(0, 0, -1.0f);  // free
@@ -54,9 +55,9 @@ mapping::LogOddsGrid tinyGrid() {
 // Ray selection
 
 TEST(SensorModelRays, PrepareScanKeepsHitRaysWithStrideAndMaxBeams) {
-  LaserRays rays;
+  common::LaserRays rays;
   for (int i = 0; i < 10; ++i) {
-    LaserRay r;
+    common::LaserRay r;
     r.end_x = static_cast<float>(i);
     r.hit = i != 3;  // 9 hit rays: 0 1 2 4 5 6 7 8 9
     rays.rays.push_back(r);
@@ -92,8 +93,8 @@ TEST(SensorModelSimplified, HandComputedScoreOnTinyGrid) {
   EXPECT_FLOAT_EQ(model.offMapLogLikelihood(), 0.0f);
 
   // A 3-ray scan (plus a no-return ray, ignored) from the body at the origin.
-  LaserRays rays = raysTo({{2.5f, 2.5f}, {1.5f, 1.5f}, {3.5f, 3.5f}});
-  rays.rays.push_back(LaserRay{0, 0, 2.5f, 2.5f, false});
+  common::LaserRays rays = raysTo({{2.5f, 2.5f}, {1.5f, 1.5f}, {3.5f, 3.5f}});
+  rays.rays.push_back(common::LaserRay{0, 0, 2.5f, 2.5f, false});
   const PreparedScan scan = prepared(rays);
   ASSERT_EQ(scan.size(), 3u);
   const double q = 3.5 + 0.5 * 3.5 + 0.5 * 2.0;
@@ -101,10 +102,10 @@ TEST(SensorModelSimplified, HandComputedScoreOnTinyGrid) {
   EXPECT_NEAR(model.logLikelihood(scan, {0, 0, 0}), q / 2.0, 1e-6);
   // The same end points seen from a translated, rotated body at (1, 3) heading -90 degrees:
   // body (bx, by) -> world (1 + by, 3 - bx).
-  const LaserRays rotated = raysTo({{0.5f, 1.5f}, {1.5f, 0.5f}, {-0.5f, 2.5f}});
+  const common::LaserRays rotated = raysTo({{0.5f, 1.5f}, {1.5f, 0.5f}, {-0.5f, 2.5f}});
   EXPECT_NEAR(model.score(prepared(rotated), {1, 3, -M_PI / 2}), q, 1e-4);
   // Translated only, heading 0: (2.5, 2.5) -> 3.5; (1.5, 3.5) and (3.5, 1.5) score 0.
-  const LaserRays shifted = raysTo({{1.5f, -0.5f}, {0.5f, 0.5f}, {2.5f, -1.5f}});
+  const common::LaserRays shifted = raysTo({{1.5f, -0.5f}, {0.5f, 0.5f}, {2.5f, -1.5f}});
   EXPECT_NEAR(model.score(prepared(shifted), {1, 3, 0}), 3.5, 1e-5);
   // Off the map scores 0.
   EXPECT_EQ(model.score(scan, {100, 0, 0}), 0.0);
@@ -116,7 +117,7 @@ TEST(SensorModelSimplified, KnownOccupancyMapUsesConfiguredLogOdds) {
   o.temperature = 1.0;
   o.known_map_occupied_log_odds = 4.0;
   SimplifiedLikelihoodField model(o);
-  mapping::OccupancyMap m;
+  common::OccupancyMap m;
   m.width = 3;
   m.height = 3;
   m.resolution_m = 0.5;
@@ -150,18 +151,18 @@ TEST(SensorModelDistanceTransform, HandCheckedSmallGrid) {
   std::vector<unsigned char> occ(w * h, 0);
   occ[1 * w + 1] = 1;
   occ[3 * w + 4] = 1;
-  const std::vector<float> d2 = squaredDistanceTransform(occ, w, h, 100);
+  const std::vector<float> d2 = common::squaredDistanceTransform(occ, w, h, 100);
   const std::vector<float> expected = {2, 1, 2, 5, 9,   // row 0: (4,0) -> (4,3) is 9, (1,1) is 10
                                        1, 0, 1, 4, 4,   // row 1
                                        2, 1, 2, 2, 1,   // row 2: (3,2) -> (4,3) is 2
                                        5, 4, 4, 1, 0};  // row 3
   EXPECT_EQ(d2, expected);
   // Capped at cap^2.
-  const std::vector<float> capped = squaredDistanceTransform(occ, w, h, 2);
+  const std::vector<float> capped = common::squaredDistanceTransform(occ, w, h, 2);
   for (size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(capped[i], std::min(expected[i], 4.0f));
   // Nothing occupied: everything at the cap.
   const std::vector<float> empty =
-      squaredDistanceTransform(std::vector<unsigned char>(6, 0), 3, 2, 7);
+      common::squaredDistanceTransform(std::vector<unsigned char>(6, 0), 3, 2, 7);
   EXPECT_EQ(empty, std::vector<float>(6, 49.0f));
 }
 
@@ -171,7 +172,7 @@ TEST(SensorModelDistanceTransform, MatchesBruteForceOnRandomGrid) {
   std::vector<unsigned char> occ(w * h);
   for (auto& c : occ) c = (rng() % 29 == 0) ? 1 : 0;
   const int cap = 9;
-  const std::vector<float> d2 = squaredDistanceTransform(occ, w, h, cap);
+  const std::vector<float> d2 = common::squaredDistanceTransform(occ, w, h, cap);
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
       int best = cap * cap;
@@ -193,16 +194,16 @@ TEST(SensorModelGaussian, HandComputedTableAndOffMap) {
   o.range_max_m = 10.0;
   o.max_dist_m = 0.5;
   GaussianLikelihoodField model(o);
-  mapping::OccupancyMap m;
+  common::OccupancyMap m;
   m.width = 10;
   m.height = 10;
   m.resolution_m = 0.1;
   m.origin_x_m = 1.0;
   m.origin_y_m = -1.0;
-  m.cells.assign(100, mapping::kFreeCell);
-  m.cells[5 * 10 + 5] = mapping::kOccupiedCell;
-  m.cells[0] = mapping::kUnknownCell;  // unknown: scored like free
-  m.cells[9] = 49;                     // below occupied_min_value: free
+  m.cells.assign(100, common::kFreeCell);
+  m.cells[5 * 10 + 5] = common::kOccupiedCell;
+  m.cells[0] = common::kUnknownCell;  // unknown: scored like free
+  m.cells[9] = 49;                    // below occupied_min_value: free
   model.setMap(m);
   auto expected = [&](double d) { return std::log(0.8 * std::exp(-d * d / 0.08) + 0.02); };
   EXPECT_NEAR(model.distanceM(5, 5), 0.0, 1e-12);
@@ -218,7 +219,7 @@ TEST(SensorModelGaussian, HandComputedTableAndOffMap) {
 
   // A 3-ray scan: cell (5,5) centre, cell (8,5), off the map. Body at (1.2, -0.6), heading 90
   // degrees: body (bx, by) -> world (1.2 - by, -0.6 + bx).
-  const LaserRays rays = raysTo({{0.15f, -0.35f}, {0.15f, -0.65f}, {0.0f, 5.0f}});
+  const common::LaserRays rays = raysTo({{0.15f, -0.35f}, {0.15f, -0.65f}, {0.0f, 5.0f}});
   const double ll = model.logLikelihood(prepared(rays), {1.2, -0.6, M_PI / 2});
   EXPECT_NEAR(ll, expected(0.0) + expected(0.3) + std::log(0.02), 1e-5);
 }
@@ -232,12 +233,12 @@ TEST(SensorModelGaussian, DistanceToCellEdgeSubtractsHalfACell) {
   o.max_dist_m = 0.5;
   o.distance_to_cell_edge = true;
   GaussianLikelihoodField model(o);
-  mapping::OccupancyMap m;
+  common::OccupancyMap m;
   m.width = 10;
   m.height = 10;
   m.resolution_m = 0.1;
-  m.cells.assign(100, mapping::kFreeCell);
-  m.cells[5 * 10 + 5] = mapping::kOccupiedCell;
+  m.cells.assign(100, common::kFreeCell);
+  m.cells[5 * 10 + 5] = common::kOccupiedCell;
   model.setMap(m);
   auto expected = [&](double d) { return std::log(0.8 * std::exp(-d * d / 0.08) + 0.02); };
   // distanceM() stays the centre distance; the table uses max(0, d - 0.05).
@@ -251,7 +252,7 @@ TEST(SensorModelGaussian, DistanceToCellEdgeSubtractsHalfACell) {
 
 TEST(SensorModelGaussian, LogOddsGridThresholdedLikeToOccupancyMap) {
   GaussianLikelihoodField model{GaussianLikelihoodFieldOptions{}};
-  mapping::LogOddsGrid grid = tinyGrid();  // occupied (2,2), (4,4)
+  common::LogOddsGrid grid = tinyGrid();  // occupied (2,2), (4,4)
   model.setMap(grid);
   EXPECT_EQ(model.distanceM(2, 2), 0.0);
   EXPECT_EQ(model.distanceM(4, 4), 0.0);
@@ -261,19 +262,19 @@ TEST(SensorModelGaussian, LogOddsGridThresholdedLikeToOccupancyMap) {
 
 TEST(SensorModelGaussian, RotatedMapOrigin) {
   GaussianLikelihoodField model{GaussianLikelihoodFieldOptions{}};
-  mapping::OccupancyMap m;
+  common::OccupancyMap m;
   m.width = 4;
   m.height = 2;
   m.resolution_m = 1.0;
   m.origin_x_m = 10.0;
   m.origin_y_m = 0.0;
   m.origin_yaw_rad = M_PI / 2;  // grid x along world y
-  m.cells.assign(8, mapping::kFreeCell);
-  m.cells[3] = mapping::kOccupiedCell;  // (3, 0): grid point (3.5, 0.5) = world (9.5, 3.5)
+  m.cells.assign(8, common::kFreeCell);
+  m.cells[3] = common::kOccupiedCell;  // (3, 0): grid point (3.5, 0.5) = world (9.5, 3.5)
   model.setMap(m);
   EXPECT_FLOAT_EQ(model.pointLogLikelihood(9.5, 3.5), model.cellLogLikelihood(3, 0));
   EXPECT_FLOAT_EQ(model.pointLogLikelihood(10.5, 3.5), model.offMapLogLikelihood());
-  const LaserRays rays = raysTo({{1.0f, 0.0f}});
+  const common::LaserRays rays = raysTo({{1.0f, 0.0f}});
   // Body at (9.5, 2.5) heading +y: its ray ends at (9.5, 3.5).
   EXPECT_NEAR(model.logLikelihood(prepared(rays), {9.5, 2.5, M_PI / 2}),
               model.cellLogLikelihood(3, 0), 1e-6);
@@ -299,7 +300,7 @@ TEST(SensorModelGaussian, ValidateNamesTheBadField) {
 // Both models on a room: the true pose scores higher than shifted or rotated ones.
 
 TEST(SensorModelLikelihood, AlignedPoseScoresHigherThanShiftedOrRotated) {
-  const mapping::OccupancyMap map = mcl_test::asymmetricRoom();
+  const common::OccupancyMap map = mcl_test::asymmetricRoom();
   const sim::World world(map);
   const Pose2D truth{1.3, 1.1, 0.4};
   std::mt19937_64 rng(9);
@@ -333,7 +334,7 @@ TEST(SensorModelLikelihood, AlignedPoseScoresHigherThanShiftedOrRotated) {
   }
   // The simplified model's table matches Algorithm 2 evaluated directly on the grid, for every
   // ray at the true pose.
-  const mapping::LogOddsGrid grid = mcl_test::toLogOdds(map);
+  const common::LogOddsGrid grid = mcl_test::toLogOdds(map);
   double q = 0.0;
   for (size_t i = 0; i < scan.size(); ++i) {
     const double c = std::cos(truth.theta), s = std::sin(truth.theta);
@@ -370,7 +371,7 @@ namespace {
 
 // A 3 x 1 known map whose middle cell is occupied, scored with and without interpolation.
 TEST(SlamLikelihoodInterpolation, BilinearBetweenCellCentresAndCellValueWithout) {
-  mbot::mapping::OccupancyMap map;
+  mbot::common::OccupancyMap map;
   map.width = 3;
   map.height = 1;
   map.resolution_m = 1.0;

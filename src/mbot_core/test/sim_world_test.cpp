@@ -11,7 +11,7 @@
 namespace mbot::sim {
 namespace {
 
-using mapping::OccupancyMap;
+using common::OccupancyMap;
 
 // A map drawn as text, TOP row first like an image: '#' occupied, '.' free, '?' unknown.
 OccupancyMap drawMap(const std::vector<std::string>& rows, double resolution, double origin_x = 0.0,
@@ -28,8 +28,8 @@ OccupancyMap drawMap(const std::vector<std::string>& rows, double resolution, do
     for (int c = 0; c < m.width; ++c) {
       const char ch = rows[m.height - 1 - r][c];
       m.cells[static_cast<size_t>(r) * m.width + c] =
-          ch == '#' ? mapping::kOccupiedCell
-                    : (ch == '?' ? mapping::kUnknownCell : mapping::kFreeCell);
+          ch == '#' ? common::kOccupiedCell
+                    : (ch == '?' ? common::kUnknownCell : common::kFreeCell);
     }
   }
   return m;

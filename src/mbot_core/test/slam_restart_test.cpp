@@ -35,7 +35,7 @@ double runSteps(SlamSystem* slam, const Drive& d, size_t begin, size_t end, std:
   const mbot::sim::World world(mcl_test::asymmetricRoom());
   double err = 0.0;
   for (size_t i = begin; i < end; ++i) {
-    const mbot::slam::LaserRays scan = mcl_test::simulateScan(world, d.truth[i], rng, 0.01);
+    const mbot::common::LaserRays scan = mcl_test::simulateScan(world, d.truth[i], rng, 0.01);
     const mbot::slam::SlamUpdate u = slam->update(between(odom_origin, d.odom[i]), scan);
     err = std::hypot(u.pose.x - d.truth[i].x, u.pose.y - d.truth[i].y);
   }
@@ -99,7 +99,7 @@ TEST(SlamRestart, ARespawnedSlamResumesTheMapAndThePose) {
   runSteps(&first, d, 0, half, &rng);
   SlamSnapshot snap = first.snapshot();
   ASSERT_TRUE(snap.has_grid);
-  const mbot::mapping::OccupancyMap map_before = first.map();
+  const mbot::common::OccupancyMap map_before = first.map();
 
   // The robot drives on 3 steps while the node is down; the new process resumes from the file.
   SlamSystem second(roomOptions(SlamMode::kSlam), 99);
@@ -117,7 +117,7 @@ TEST(SlamRestart, LocalizationResumesThePoseOnTheKnownMap) {
   const Drive d = drive();
   const size_t half = d.truth.size() / 2;
   std::mt19937_64 rng(2);
-  const mbot::mapping::OccupancyMap room = mcl_test::asymmetricRoom();
+  const mbot::common::OccupancyMap room = mcl_test::asymmetricRoom();
   std::string error;
   SlamSystem first(roomOptions(SlamMode::kLocalization), 7);
   ASSERT_TRUE(first.setKnownMap(room, &error)) << error;

@@ -29,7 +29,7 @@ double run(SlamSystem* slam, const Drive& d, const mbot::sim::World& world, uint
   std::mt19937_64 rng(seed);
   double err = 0.0, worst = 0.0;
   for (size_t i = 0; i < d.truth.size(); ++i) {
-    const mbot::slam::LaserRays scan = mcl_test::simulateScan(world, d.truth[i], &rng, 0.01);
+    const mbot::common::LaserRays scan = mcl_test::simulateScan(world, d.truth[i], &rng, 0.01);
     const mbot::slam::SlamUpdate u = slam->update(d.odom[i], scan);
     err = std::hypot(u.pose.x - d.truth[i].x, u.pose.y - d.truth[i].y);
     worst = std::max(worst, err);
@@ -39,7 +39,7 @@ double run(SlamSystem* slam, const Drive& d, const mbot::sim::World& world, uint
 }
 
 TEST(SlamSystem, FullSlamTracksADriftingOdometryAndBuildsTheRoom) {
-  const mbot::mapping::OccupancyMap room = mcl_test::asymmetricRoom();
+  const mbot::common::OccupancyMap room = mcl_test::asymmetricRoom();
   const mbot::sim::World world(room);
   SlamSystem slam(roomOptions(SlamMode::kSlam), 7);
   const Drive d = drive({1.0, 1.5, 0.0});
@@ -53,12 +53,12 @@ TEST(SlamSystem, FullSlamTracksADriftingOdometryAndBuildsTheRoom) {
   EXPECT_LT(final_error, 0.04);
   EXPECT_LT(worst, 0.06);
   // The map has the room's walls where the world has them.
-  const mbot::mapping::OccupancyMap map = slam.map();
+  const mbot::common::OccupancyMap map = slam.map();
   int col = 0, row = 0;
   slam.grid()->worldToCell(0.02, 1.5, &col, &row);  // west wall (x in [0, 0.05])
-  EXPECT_EQ(map.at(col, row), mbot::mapping::kOccupiedCell);
+  EXPECT_EQ(map.at(col, row), mbot::common::kOccupiedCell);
   slam.grid()->worldToCell(1.5, 1.5, &col, &row);
-  EXPECT_EQ(map.at(col, row), mbot::mapping::kFreeCell);
+  EXPECT_EQ(map.at(col, row), mbot::common::kFreeCell);
   EXPECT_EQ(slam.scansProcessed(), static_cast<int>(d.truth.size()));
   // map -> odom composes the odometry into the estimate.
   const Pose2D via_tf = compose(slam.mapToOdom(), d.odom.back());
@@ -86,7 +86,7 @@ TEST(SlamSystem, MappingModeUsesTheOdometryPoses) {
 }
 
 TEST(SlamSystem, LocalizationOnAKnownMapFromARoughStart) {
-  const mbot::mapping::OccupancyMap room = mcl_test::asymmetricRoom();
+  const mbot::common::OccupancyMap room = mcl_test::asymmetricRoom();
   const mbot::sim::World world(room);
   SlamSystemOptions o = roomOptions(SlamMode::kLocalization);
   o.initial_pose = {1.15, 1.4, 0.1};  // 0.18 m and 0.1 rad off the truth
@@ -101,11 +101,11 @@ TEST(SlamSystem, LocalizationOnAKnownMapFromARoughStart) {
   // The known map never changes.
   EXPECT_EQ(slam.map().cells, room.cells);
 
-  mbot::mapping::OccupancyMap walls = room;
-  std::fill(walls.cells.begin(), walls.cells.end(), mbot::mapping::kOccupiedCell);
+  mbot::common::OccupancyMap walls = room;
+  std::fill(walls.cells.begin(), walls.cells.end(), mbot::common::kOccupiedCell);
   EXPECT_FALSE(slam.setKnownMap(walls, &error));
   EXPECT_NE(error.find("no free cell"), std::string::npos);
-  EXPECT_FALSE(slam.setKnownMap(mbot::mapping::OccupancyMap{}, &error));
+  EXPECT_FALSE(slam.setKnownMap(mbot::common::OccupancyMap{}, &error));
 }
 
 TEST(SlamSystem, ResetForgetsTheMapAndBadInputIsSkipped) {
@@ -113,7 +113,7 @@ TEST(SlamSystem, ResetForgetsTheMapAndBadInputIsSkipped) {
   SlamSystem slam(roomOptions(SlamMode::kSlam), 7);
   EXPECT_FALSE(slam.hasMap());
   std::mt19937_64 rng(1);
-  const mbot::slam::LaserRays scan = mcl_test::simulateScan(world, {1.0, 1.5, 0.0}, &rng);
+  const mbot::common::LaserRays scan = mcl_test::simulateScan(world, {1.0, 1.5, 0.0}, &rng);
   slam.update({0, 0, 0}, scan);
   EXPECT_TRUE(slam.hasMap());
   const uint64_t version = slam.mapVersion();

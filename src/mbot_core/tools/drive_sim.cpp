@@ -33,7 +33,7 @@
 
 #include "mbot/app.h"
 #include "mbot/protocol.h"
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/navigation/drive_quality.h"
 #include "mbot_core/navigation/motion_controller.h"
 #include "mbot_core/sim/firmware_inputs.h"
@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
   if (!bad.empty()) return usage(bad);
 
   // An empty floor around the start.
-  mbot::mapping::OccupancyMap map;
+  mbot::common::OccupancyMap map;
   map.resolution_m = 0.05;
   map.width = map.height = 400;
   map.origin_x_m = start.x - 10.0;

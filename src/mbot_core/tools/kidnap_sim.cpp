@@ -15,16 +15,17 @@
 #include <string>
 #include <vector>
 
+#include "mbot_core/common/map_io.h"
+#include "mbot_core/common/random.h"
 #include "mbot_core/geometry/angles.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/map_io.h"
-#include "mbot_core/sim/random.h"
 #include "mbot_core/sim/world.h"
 #include "mbot_core/slam/slam_system.h"
 
 namespace {
 
 using mbot::geometry::Pose2D;
+namespace common = mbot::common;
 namespace slam = mbot::slam;
 namespace sim = mbot::sim;
 
@@ -34,14 +35,14 @@ constexpr double kMaxRangeM = 5.0;
 constexpr double kRecoverS = 15.0;
 constexpr double kWindowS = 17.0;
 
-slam::LaserRays scanAt(const sim::World& world, const Pose2D& pose, std::mt19937_64& rng) {
-  slam::LaserRays scan;
+common::LaserRays scanAt(const sim::World& world, const Pose2D& pose, std::mt19937_64& rng) {
+  common::LaserRays scan;
   for (int i = 0; i < 360; ++i) {
     const double a = -M_PI + 2.0 * M_PI * i / 360.0;
     double r = world.castRay(pose.x, pose.y, pose.theta + a, 12.0);
-    if (r < 0.15 || sim::uniform01(rng) < 0.01) continue;  // too close / dropout
-    r += (0.005 + 0.005 * r) * sim::gaussian(rng);
-    slam::LaserRay ray;
+    if (r < 0.15 || common::uniform01(rng) < 0.01) continue;  // too close / dropout
+    r += (0.005 + 0.005 * r) * common::gaussian(rng);
+    common::LaserRay ray;
     ray.hit = r < kMaxRangeM;
     if (!ray.hit) r = kMaxRangeM;
     ray.end_x = static_cast<float>(r * std::cos(a));
@@ -121,9 +122,9 @@ int main(int argc, char** argv) {
   if (kidnaps.empty() && random_kidnaps == 0)
     kidnaps = {{1.8, 1.2, 2.0}, {2.4, 1.8, -1.0}, {0.6, 2.4, -1.0}};
 
-  mbot::mapping::OccupancyMap map;
+  mbot::common::OccupancyMap map;
   std::string error;
-  if (!mbot::mapping::loadMap(argv[1], &map, &error)) {
+  if (!mbot::common::loadMap(argv[1], &map, &error)) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
   }
@@ -139,7 +140,7 @@ int main(int argc, char** argv) {
   fit_options.distance_to_cell_edge = true;
   slam::GaussianLikelihoodField fit_model(fit_options);
   fit_model.setMap(map);
-  auto fitAt = [&](const slam::LaserRays& rays, const Pose2D& pose) {
+  auto fitAt = [&](const common::LaserRays& rays, const Pose2D& pose) {
     slam::PreparedScan scan;
     slam::prepareScan(rays, fit_model.rayOptions(), &scan);
     return scan.empty() ? 0.0 : std::exp(fit_model.logLikelihood(scan, pose) / scan.size());
@@ -147,10 +148,10 @@ int main(int argc, char** argv) {
   // --random-kidnaps: poses uniform over the free space at least 0.15 m from any wall.
   std::mt19937_64 kidnap_rng(12345);
   while (static_cast<int>(kidnaps.size()) < random_kidnaps) {
-    const double x = map.origin_x_m + sim::uniform01(kidnap_rng) * map.width * map.resolution_m;
-    const double y = map.origin_y_m + sim::uniform01(kidnap_rng) * map.height * map.resolution_m;
+    const double x = map.origin_x_m + common::uniform01(kidnap_rng) * map.width * map.resolution_m;
+    const double y = map.origin_y_m + common::uniform01(kidnap_rng) * map.height * map.resolution_m;
     if (world.discCollides(x, y, 0.15)) continue;
-    kidnaps.push_back({x, y, -M_PI + 2.0 * M_PI * sim::uniform01(kidnap_rng)});
+    kidnaps.push_back({x, y, -M_PI + 2.0 * M_PI * common::uniform01(kidnap_rng)});
   }
   std::vector<Stats> stats(kidnaps.size());
   // Wall time of SlamSystem::update, split by whether the filter was lost (the search ran).
@@ -161,7 +162,7 @@ int main(int argc, char** argv) {
   int never_localized = 0;
   const double dt = 1.0 / kScanRateHz;
   for (int seed = first_seed; seed < first_seed + seeds; ++seed) {
-    std::mt19937_64 rng(sim::deriveSeed(seed, 99));
+    std::mt19937_64 rng(common::deriveSeed(seed, 99));
     slam::SlamSystem system(options, seed);
     if (!system.setKnownMap(map, &error)) {
       std::fprintf(stderr, "%s\n", error.c_str());
@@ -181,9 +182,9 @@ int main(int argc, char** argv) {
         truth.theta = mbot::geometry::wrapAngle(truth.theta + dtheta);
         // Odometry of a turn on the spot: 2 % rotation error, a little slip.
         odom = mbot::geometry::compose(
-            odom, Pose2D{0.001 * sim::gaussian(rng), 0.001 * sim::gaussian(rng),
-                         dtheta * (1.0 + 0.02 * sim::gaussian(rng))});
-        const slam::LaserRays rays = scanAt(world, truth, rng);
+            odom, Pose2D{0.001 * common::gaussian(rng), 0.001 * common::gaussian(rng),
+                         dtheta * (1.0 + 0.02 * common::gaussian(rng))});
+        const common::LaserRays rays = scanAt(world, truth, rng);
         const auto t0 = std::chrono::steady_clock::now();
         const slam::SlamUpdate u = system.update(odom, rays);
         const double ms =

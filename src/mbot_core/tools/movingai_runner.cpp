@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/planning/astar_planner.h"
 #include "mbot_core/planning/movingai.h"
 #include "mbot_core/planning/obstacle_distance_grid.h"
@@ -123,7 +123,7 @@ struct MapRow {
 
 // Runs one map; false when its files could not be used (reported on stderr).
 bool runMap(const MapJob& job, int every, MapRow* row) {
-  mbot::mapping::OccupancyMap map;
+  mbot::common::OccupancyMap map;
   std::vector<MovingAiScenario> scen;
   std::string error;
   if (!mbot::planning::loadMovingAiMap(job.map_file.string(), &map, &error) ||

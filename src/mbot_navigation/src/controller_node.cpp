@@ -122,7 +122,7 @@ void ControllerNode::onSlamPose(const geometry_msgs::PoseWithCovarianceStamped::
 }
 
 void ControllerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
-  mbot::mapping::OccupancyMap map;
+  mbot::common::OccupancyMap map;
   std::string error;
   if (!toOccupancyMap(*msg, &map, &error)) {
     ROS_ERROR_THROTTLE(5.0, "motion_controller: map ignored for the bounds check: %s",

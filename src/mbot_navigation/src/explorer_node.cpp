@@ -84,7 +84,7 @@ ExplorerNode::ExplorerNode(ros::NodeHandle nh, ros::NodeHandle pnh,
 }
 
 void ExplorerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
-  mbot::mapping::OccupancyMap map;
+  mbot::common::OccupancyMap map;
   std::string error;
   if (!toOccupancyMap(*msg, &map, &error)) {
     ROS_ERROR_THROTTLE(5.0, "frontier_explorer: map ignored: %s", error.c_str());

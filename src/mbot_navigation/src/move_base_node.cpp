@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "mbot_core/navigation/goal_tolerance.h"
+#include "mbot_core/planning/goal_tolerance.h"
 #include "mbot_navigation/ros_conversions.h"
 #include "mbot_navigation/safety.h"
 #include "mbot_ros_common/param_reader.h"
@@ -285,7 +285,7 @@ bool MoveBaseNode::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan
     return true;
   }
   if (!grid_fresh_) {
-    mbot::mapping::OccupancyMap map;
+    mbot::common::OccupancyMap map;
     if (!toOccupancyMap(*map_, &map, &error)) {
       ROS_WARN_THROTTLE(2.0, "move_base: make_plan: map unusable for the tolerance search: %s",
                         error.c_str());
@@ -300,7 +300,7 @@ bool MoveBaseNode::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan
     }
     grid_fresh_ = true;
   }
-  const std::vector<mbot::planning::WorldPoint> candidates = nav::goalCandidates(
+  const std::vector<mbot::planning::WorldPoint> candidates = mbot::planning::goalCandidates(
       grid_, {goal.pose.position.x, goal.pose.position.y}, req.tolerance, options_.min_clearance_m,
       static_cast<std::size_t>(options_.max_tolerance_candidates));
   for (const mbot::planning::WorldPoint& c : candidates) {

@@ -128,7 +128,7 @@ void PlannerNode::publishStop() {
 }
 
 void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
-  mbot::mapping::OccupancyMap map;
+  mbot::common::OccupancyMap map;
   std::string error;
   if (!toOccupancyMap(*msg, &map, &error)) {
     ROS_ERROR_THROTTLE(5.0, "astar_planner: map ignored: %s", error.c_str());

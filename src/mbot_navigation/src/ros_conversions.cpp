@@ -23,7 +23,7 @@ bool isUnitQuaternion(const geometry_msgs::Quaternion& q) {
   return std::isfinite(n) && std::fabs(n - 1.0) < 1e-2;
 }
 
-bool toOccupancyMap(const nav_msgs::OccupancyGrid& msg, mbot::mapping::OccupancyMap* map,
+bool toOccupancyMap(const nav_msgs::OccupancyGrid& msg, mbot::common::OccupancyMap* map,
                     std::string* error) {
   std::ostringstream why;
   const auto& info = msg.info;
@@ -54,7 +54,7 @@ bool toOccupancyMap(const nav_msgs::OccupancyGrid& msg, mbot::mapping::Occupancy
   map->cells.assign(msg.data.begin(), msg.data.end());
   // Values outside -1..100 are treated as unknown (nav_msgs defines no others).
   for (auto& c : map->cells) {
-    if (c < -1 || c > 100) c = mbot::mapping::kUnknownCell;
+    if (c < -1 || c > 100) c = mbot::common::kUnknownCell;
   }
   return true;
 }

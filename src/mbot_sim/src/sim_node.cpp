@@ -11,7 +11,7 @@
 #include <cmath>
 #include <thread>
 
-#include "mbot_core/mapping/map_io.h"
+#include "mbot_core/common/map_io.h"
 
 namespace mbot_sim {
 namespace {
@@ -31,8 +31,8 @@ uint64_t stepsPer(double period_s, double physics_rate_hz) {
 
 std::unique_ptr<SimNode> SimNode::create(ros::NodeHandle nh, ros::NodeHandle pnh,
                                          const SimNodeOptions& options, std::string* error) {
-  mbot::mapping::OccupancyMap map;
-  if (!mbot::mapping::loadMap(options.world_file, &map, error)) return nullptr;
+  mbot::common::OccupancyMap map;
+  if (!mbot::common::loadMap(options.world_file, &map, error)) return nullptr;
   const std::string map_error = mbot::sim::World::validateMap(map);
   if (!map_error.empty()) {
     *error = options.world_file + ": " + map_error;
@@ -64,7 +64,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, const SimNodeOptions& 
   teleport_srv_ = pnh_.advertiseService("teleport", &SimNode::onTeleport, this);
   usb_srv_ = pnh_.advertiseService("set_usb_connected", &SimNode::onSetUsb, this);
 
-  const mbot::mapping::OccupancyMap& map = sim_->world().map();
+  const mbot::common::OccupancyMap& map = sim_->world().map();
   nav_msgs::OccupancyGrid grid;
   grid.header.frame_id = options_.map_frame;
   grid.info.resolution = static_cast<float>(map.resolution_m);

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "mbot/protocol.h"
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 
 namespace {
 
@@ -26,15 +26,15 @@ using mbot_sim::FirmwareLink;
 
 // A 4 x 4 m empty room, the robot in its middle.
 std::unique_ptr<mbot::sim::Simulator> makeSim() {
-  mbot::mapping::OccupancyMap m;
+  mbot::common::OccupancyMap m;
   const int n = 82;
   m.width = m.height = n;
   m.resolution_m = 0.05;
-  m.cells.assign(static_cast<std::size_t>(n) * n, mbot::mapping::kFreeCell);
+  m.cells.assign(static_cast<std::size_t>(n) * n, mbot::common::kFreeCell);
   for (int i = 0; i < n; ++i) {
-    m.cells[i] = m.cells[static_cast<std::size_t>(n - 1) * n + i] = mbot::mapping::kOccupiedCell;
+    m.cells[i] = m.cells[static_cast<std::size_t>(n - 1) * n + i] = mbot::common::kOccupiedCell;
     m.cells[static_cast<std::size_t>(i) * n] = m.cells[static_cast<std::size_t>(i) * n + n - 1] =
-        mbot::mapping::kOccupiedCell;
+        mbot::common::kOccupiedCell;
   }
   mbot::sim::SimulatorOptions o;
   o.initial_pose = {1.0, 2.05, 0.0};

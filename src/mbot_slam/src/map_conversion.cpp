@@ -8,7 +8,7 @@
 
 namespace mbot_slam {
 
-nav_msgs::OccupancyGrid toOccupancyGrid(const mbot::mapping::OccupancyMap& map,
+nav_msgs::OccupancyGrid toOccupancyGrid(const mbot::common::OccupancyMap& map,
                                         const std::string& frame_id, const ros::Time& stamp) {
   nav_msgs::OccupancyGrid msg;
   msg.header.stamp = stamp;
@@ -25,7 +25,7 @@ nav_msgs::OccupancyGrid toOccupancyGrid(const mbot::mapping::OccupancyMap& map,
   return msg;
 }
 
-bool fromOccupancyGrid(const nav_msgs::OccupancyGrid& msg, mbot::mapping::OccupancyMap* out,
+bool fromOccupancyGrid(const nav_msgs::OccupancyGrid& msg, mbot::common::OccupancyMap* out,
                        std::string* error) {
   auto fail = [error](const std::string& why) {
     if (error != nullptr) *error = why;
@@ -56,7 +56,7 @@ bool fromOccupancyGrid(const nav_msgs::OccupancyGrid& msg, mbot::mapping::Occupa
        unset ? 1.0 : o.orientation.w});
   if (!origin.ok) return fail("info.origin: " + origin.reason);
 
-  mbot::mapping::OccupancyMap map;
+  mbot::common::OccupancyMap map;
   map.width = static_cast<int>(width);
   map.height = static_cast<int>(height);
   map.resolution_m = resolution;

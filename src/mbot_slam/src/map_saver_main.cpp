@@ -3,8 +3,8 @@
 //
 // Usage      rosrun mbot_slam map_saver [-f BASENAME] [--occ PERCENT] [--free PERCENT]
 //                                       [--timeout SECONDS] [map:=/other_map]
-//            (flags and thresholds: mbot_core/mapping/map_saver_args.h; format:
-//            mbot_core/mapping/map_io.h)
+//            (flags and thresholds: mbot_core/common/map_saver_args.h; format:
+//            mbot_core/common/map_io.h)
 // Subscribes /map (nav_msgs/OccupancyGrid; latched publishers deliver at once)
 // Exit code  0 when both files are written (each through a temporary file renamed into place,
 //            so a reader never sees half a map); 1 with a message on bad arguments, no ROS master
@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/map_io.h"
-#include "mbot_core/mapping/map_saver_args.h"
+#include "mbot_core/common/map_io.h"
+#include "mbot_core/common/map_saver_args.h"
 #include "mbot_slam/map_conversion.h"
 
 namespace {
@@ -37,14 +37,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> args;
   ros::removeROSArgs(argc, argv, args);
   args.erase(args.begin());
-  const mbot::mapping::MapSaverArgsResult parsed = mbot::mapping::parseMapSaverArgs(args);
+  const mbot::common::MapSaverArgsResult parsed = mbot::common::parseMapSaverArgs(args);
   if (!parsed.ok) {
-    std::fprintf(stderr, "map_saver: %s\n%s", parsed.error.c_str(), mbot::mapping::mapSaverUsage());
+    std::fprintf(stderr, "map_saver: %s\n%s", parsed.error.c_str(), mbot::common::mapSaverUsage());
     return 1;
   }
-  const mbot::mapping::MapSaverArgs& a = parsed.args;
+  const mbot::common::MapSaverArgs& a = parsed.args;
   if (a.help) {
-    std::fputs(mbot::mapping::mapSaverUsage(), stdout);
+    std::fputs(mbot::common::mapSaverUsage(), stdout);
     return 0;
   }
   const ros::WallTime deadline =
@@ -83,15 +83,15 @@ int main(int argc, char** argv) {
   ROS_INFO("map_saver: received a %u X %u map @ %.3f m/pix", received->info.width,
            received->info.height, received->info.resolution);
 
-  mbot::mapping::OccupancyMap map;
+  mbot::common::OccupancyMap map;
   std::string error;
   if (!mbot_slam::fromOccupancyGrid(*received, &map, &error)) {
     ROS_ERROR("map_saver: the map on %s is malformed, nothing saved: %s", sub.getTopic().c_str(),
               error.c_str());
     return 1;
   }
-  const std::string yaml_path = mbot::mapping::mapSaverYamlPath(a);
-  if (!mbot::mapping::saveMap(yaml_path, map, a.save, &error)) {
+  const std::string yaml_path = mbot::common::mapSaverYamlPath(a);
+  if (!mbot::common::saveMap(yaml_path, map, a.save, &error)) {
     ROS_ERROR("map_saver: %s", error.c_str());
     return 1;
   }

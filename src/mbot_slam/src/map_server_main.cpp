@@ -2,7 +2,7 @@
 // for localization-only setups and tools that expect it.
 //
 // Usage      rosrun mbot_slam map_server MAP.yaml [__name:=map_server] [_frame_id:=map]
-//            (map_server's YAML + PGM format: mbot_core/mapping/map_io.h; the deprecated form
+//            (map_server's YAML + PGM format: mbot_core/common/map_io.h; the deprecated form
 //            `map_server IMAGE RESOLUTION` is not supported)
 // Publishes  /map (nav_msgs/OccupancyGrid, latched), /map_metadata (nav_msgs/MapMetaData, latched)
 // Services   /static_map (nav_msgs/GetMap): the map as published
@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/map_io.h"
+#include "mbot_core/common/map_io.h"
 #include "mbot_ros_common/param_reader.h"
 #include "mbot_slam/map_conversion.h"
 
@@ -50,8 +50,8 @@ class MapServer {
 
  private:
   bool load(const std::string& yaml_path, std::string* error) {
-    mbot::mapping::OccupancyMap map;
-    if (!mbot::mapping::loadMap(yaml_path, &map, error)) return false;
+    mbot::common::OccupancyMap map;
+    if (!mbot::common::loadMap(yaml_path, &map, error)) return false;
     response_.map = mbot_slam::toOccupancyGrid(map, frame_id_, ros::Time::now());
     yaml_path_ = yaml_path;
     ROS_INFO("map_server: read a %d X %d map @ %.3f m/cell from %s", map.width, map.height,

@@ -16,9 +16,9 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "mbot_core/common/map_io.h"
 #include "mbot_core/geometry/angles.h"
 #include "mbot_core/geometry/pose_input.h"
-#include "mbot_core/mapping/map_io.h"
 #include "mbot_ros_common/param_reader.h"
 #include "mbot_slam/map_conversion.h"
 
@@ -97,9 +97,9 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const SlamNodeOption
 
 bool SlamNode::start(std::string* error) {
   if (options_.slam.mode == mbot::slam::SlamMode::kLocalization) {
-    mbot::mapping::OccupancyMap map;
+    mbot::common::OccupancyMap map;
     std::string why;
-    if (!mbot::mapping::loadMap(options_.map_file, &map, &why) ||
+    if (!mbot::common::loadMap(options_.map_file, &map, &why) ||
         !pipeline_.slam().setKnownMap(map, &why)) {
       *error = "map_file '" + options_.map_file + "': " + why;
       return false;
@@ -308,7 +308,7 @@ void SlamNode::onOutcome(const ScanOutcome& o) {
   }
   const mbot::slam::SlamUpdate& u = o.update;
   if (u.map_limit_reached) {
-    const mbot::mapping::LogOddsGrid* g = pipeline_.slam().grid();
+    const mbot::common::LogOddsGrid* g = pipeline_.slam().grid();
     ROS_ERROR_THROTTLE(kLogThrottleS,
                        "mbot_slam: the scan at %.3f s reaches beyond the largest map allowed "
                        "(%d x %d cells at %.3f m, max_map_size_m %.1f; 0 = fixed size): what lies "
@@ -318,7 +318,7 @@ void SlamNode::onOutcome(const ScanOutcome& o) {
                        g ? g->resolutionM() : 0.0, options_.slam.max_map_size_m);
   }
   if (u.map_grew) {
-    const mbot::mapping::LogOddsGrid* g = pipeline_.slam().grid();
+    const mbot::common::LogOddsGrid* g = pipeline_.slam().grid();
     ROS_INFO_THROTTLE(kLogThrottleS,
                       "mbot_slam: the map grew to %d x %d cells (%.1f x %.1f m), origin (%.2f, "
                       "%.2f)",
@@ -448,8 +448,8 @@ void SlamNode::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::Con
     return;
   }
   const bool have_map = pipeline_.slam().hasMap();
-  const mbot::mapping::OccupancyMap map =
-      have_map ? pipeline_.slam().map() : mbot::mapping::OccupancyMap{};
+  const mbot::common::OccupancyMap map =
+      have_map ? pipeline_.slam().map() : mbot::common::OccupancyMap{};
   mbot::geometry::CovarianceOptions spread;
   if (have_map) {
     // A spread wider than the map is no pose at all.
@@ -496,7 +496,7 @@ bool SlamNode::onSaveMap(mbot_msgs::SaveMap::Request& req, mbot_msgs::SaveMap::R
   if (!pipeline_.slam().hasMap()) {
     res.success = false;
     res.message = "no map yet";
-  } else if (!mbot::mapping::saveMap(path, pipeline_.slam().map(), &error)) {
+  } else if (!mbot::common::saveMap(path, pipeline_.slam().map(), &error)) {
     res.success = false;
     res.message = error;
   } else {

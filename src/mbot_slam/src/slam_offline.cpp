@@ -73,11 +73,11 @@
 #include <string>
 #include <vector>
 
+#include "mbot_core/common/map_io.h"
 #include "mbot_core/eval/trajectory_io.h"
 #include "mbot_core/eval/trajectory_metrics.h"
 #include "mbot_core/geometry/angles.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/map_io.h"
 #include "mbot_core/slam/pose_graph_backend.h"
 #include "mbot_slam/slam_params.h"
 #include "mbot_slam/slam_pipeline.h"
@@ -603,8 +603,8 @@ int run(const Args& args) {
     return 1;
   }
   if (options.slam.mode == mbot::slam::SlamMode::kLocalization) {
-    mbot::mapping::OccupancyMap map;
-    if (!mbot::mapping::loadMap(options.map_file, &map, &error) ||
+    mbot::common::OccupancyMap map;
+    if (!mbot::common::loadMap(options.map_file, &map, &error) ||
         !pipeline->slam().setKnownMap(map, &error)) {
       std::cerr << "slam_offline: map_file '" << options.map_file << "': " << error << "\n";
       return 1;
@@ -769,11 +769,11 @@ int run(const Args& args) {
   double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  mbot::mapping::OccupancyMap map = pipeline->slam().map();
+  mbot::common::OccupancyMap map = pipeline->slam().map();
   if (backend) {
     const auto graph_start = std::chrono::steady_clock::now();
     backend->finish();
-    if (map.width > 0 && !mbot::mapping::saveMap(dir + "/map_frontend.yaml", map, &error)) {
+    if (map.width > 0 && !mbot::common::saveMap(dir + "/map_frontend.yaml", map, &error)) {
       std::cerr << "slam_offline: " << error << "\n";
       return 1;
     }
@@ -781,7 +781,7 @@ int run(const Args& args) {
       // The front end's initial grid, grown as the front end's may (max_map_size_m), to hold
       // the keyframes at their optimised poses.
       const mbot::slam::SlamSystemOptions& so = options.slam;
-      mbot::mapping::GridGrowthOptions growth;
+      mbot::common::GridGrowthOptions growth;
       const double res = so.grid.resolution_m;
       growth.max_width_cells = std::max(
           so.grid.width_cells, static_cast<int>(std::floor(so.max_map_size_m / res + 1e-6)));
@@ -840,7 +840,7 @@ int run(const Args& args) {
     graph_wall_s +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - graph_start).count();
   }
-  if (map.width > 0 && !mbot::mapping::saveMap(dir + "/map.yaml", map, &error)) {
+  if (map.width > 0 && !mbot::common::saveMap(dir + "/map.yaml", map, &error)) {
     std::cerr << "slam_offline: " << error << "\n";
     return 1;
   }

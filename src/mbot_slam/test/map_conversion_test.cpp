@@ -9,8 +9,8 @@
 
 namespace {
 
-mbot::mapping::OccupancyMap smallMap() {
-  mbot::mapping::OccupancyMap map;
+mbot::common::OccupancyMap smallMap() {
+  mbot::common::OccupancyMap map;
   map.width = 3;
   map.height = 2;
   map.resolution_m = 0.05;
@@ -22,7 +22,7 @@ mbot::mapping::OccupancyMap smallMap() {
 }
 
 TEST(MapConversion, RoundTripKeepsCellsAndOrigin) {
-  const mbot::mapping::OccupancyMap map = smallMap();
+  const mbot::common::OccupancyMap map = smallMap();
   ros::Time stamp;
   stamp.fromSec(12.5);
   const nav_msgs::OccupancyGrid msg = mbot_slam::toOccupancyGrid(map, "world", stamp);
@@ -36,7 +36,7 @@ TEST(MapConversion, RoundTripKeepsCellsAndOrigin) {
   EXPECT_NEAR(msg.info.origin.orientation.w, std::cos(0.2), 1e-12);
   EXPECT_EQ(msg.data, map.cells);
 
-  mbot::mapping::OccupancyMap back;
+  mbot::common::OccupancyMap back;
   std::string error;
   ASSERT_TRUE(mbot_slam::fromOccupancyGrid(msg, &back, &error)) << error;
   EXPECT_EQ(back.width, 3);
@@ -52,7 +52,7 @@ TEST(MapConversion, UnsetOrientationIsYawZero) {
   nav_msgs::OccupancyGrid msg = mbot_slam::toOccupancyGrid(smallMap(), "map", ros::Time());
   msg.info.origin.orientation = geometry_msgs::Quaternion();
   msg.info.origin.orientation.w = 0.0;  // all four zero
-  mbot::mapping::OccupancyMap back;
+  mbot::common::OccupancyMap back;
   std::string error;
   ASSERT_TRUE(mbot_slam::fromOccupancyGrid(msg, &back, &error)) << error;
   EXPECT_EQ(back.origin_yaw_rad, 0.0);
@@ -89,7 +89,7 @@ TEST(MapConversion, MalformedGridsAreRefusedNamingTheField) {
   m.info.origin.orientation.w = 0.7071;
   cases.push_back({m, "info.origin: orientation tilted"});
   for (const Case& c : cases) {
-    mbot::mapping::OccupancyMap out;
+    mbot::common::OccupancyMap out;
     std::string error;
     EXPECT_FALSE(mbot_slam::fromOccupancyGrid(c.msg, &out, &error)) << c.expect;
     EXPECT_NE(error.find(c.expect), std::string::npos) << "error: " << error;

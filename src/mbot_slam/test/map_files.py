@@ -1,7 +1,7 @@
 """A second, independent reading of map_server's map format for the map_server / map_saver
 rostests: the YAML (PyYAML) and the PGM (P5 / P2) parsed here, pixels turned into cells by
 map_server's documented rules (negate; p = (255 - v) / 255; trinary, scale, raw), row 0 at the
-bottom. The C++ loader under test (mbot_core/mapping/map_io) shares no code with this."""
+bottom. The C++ loader under test (mbot_core/common/map_io) shares no code with this."""
 import os
 
 import yaml

@@ -117,7 +117,7 @@ TEST(SlamPipeline, EveryScanGeometryMapsTheWallAtXEquals1) {
     ASSERT_EQ(outcomes.size(), 1u);
     ASSERT_TRUE(outcomes[0].processed) << outcomes[0].dropped_reason;
     EXPECT_GT(outcomes[0].update.mapping.rays_hit, c.n / 4);
-    const mbot::mapping::LogOddsGrid& grid = *pipeline.slam().grid();
+    const mbot::common::LogOddsGrid& grid = *pipeline.slam().grid();
     int col = 0, row = 0;
     // Occupied at x = 1.025 (the cell beyond the wall line), free at x = 0.5, on y = 0.
     grid.worldToCell(1.01, 0.01, &col, &row);

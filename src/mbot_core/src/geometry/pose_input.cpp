@@ -111,7 +111,7 @@ PlanarCovarianceResult checkPlanarCovariance(const double* covariance, std::size
   return r;
 }
 
-MapBoundsResult checkInsideMap(double x_m, double y_m, const mapping::OccupancyMap& map,
+MapBoundsResult checkInsideMap(double x_m, double y_m, const common::OccupancyMap& map,
                                double margin_m) {
   MapBoundsResult r;
   if (!std::isfinite(x_m) || !std::isfinite(y_m)) {

@@ -15,7 +15,7 @@ ExplorerOptions validated(const ExplorerOptions& options) {
   return options;
 }
 
-std::string mapProblem(const mapping::OccupancyMap& map) {
+std::string mapProblem(const common::OccupancyMap& map) {
   std::ostringstream out;
   if (map.width <= 0 || map.height <= 0) {
     out << "map size " << map.width << "x" << map.height << " is empty";
@@ -115,7 +115,7 @@ void FrontierExplorer::addToBlacklist(const Goal& goal, const std::string& reaso
   blacklist_.push_back(BlacklistedGoal{goal.x_m, goal.y_m, reason});
 }
 
-bool FrontierExplorer::goalServesFrontier(const mapping::OccupancyMap& map,
+bool FrontierExplorer::goalServesFrontier(const common::OccupancyMap& map,
                                           const FrontierResult& result) const {
   // Compare squared distances in metres; frontiers are few and small, a scan is cheap.
   const double r = options_.frontier.target_radius_m + options_.blacklist_radius_m;
@@ -144,7 +144,7 @@ void FrontierExplorer::fillGoal(ExplorerStep* step) const {
   if (goal_->home && home_) step->goal_yaw_rad = home_->theta;
 }
 
-bool FrontierExplorer::usable(double x_m, double y_m, const mapping::OccupancyMap& map,
+bool FrontierExplorer::usable(double x_m, double y_m, const common::OccupancyMap& map,
                               const geometry::Pose2D& robot) const {
   // A target in the robot's own cell (or next to it) is where the robot already stands and has
   // scanned from: driving there would reveal nothing (the detector's target follows the robot
@@ -154,7 +154,7 @@ bool FrontierExplorer::usable(double x_m, double y_m, const mapping::OccupancyMa
 }
 
 std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
-    const mapping::OccupancyMap& map, const geometry::Pose2D& robot,
+    const common::OccupancyMap& map, const geometry::Pose2D& robot,
     const NavigablePredicate& navigable, const FrontierResult& result) const {
   const int max_free = options_.frontier.max_free_value;
   auto isFree = [&](int col, int row) {
@@ -221,7 +221,7 @@ std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
   return out;
 }
 
-bool FrontierExplorer::chooseFrontier(const mapping::OccupancyMap& map,
+bool FrontierExplorer::chooseFrontier(const common::OccupancyMap& map,
                                       const geometry::Pose2D& robot,
                                       const NavigablePredicate& navigable,
                                       const FrontierResult& result, double now_s,
@@ -310,9 +310,8 @@ void FrontierExplorer::finishExploring(double now_s, const PlanFunction& plan, E
                   " cannot be planned: " + check.message;
 }
 
-void FrontierExplorer::stepExploring(const mapping::OccupancyMap& map,
-                                     const geometry::Pose2D& robot, GoalFeedback feedback,
-                                     double now_s, const PlanFunction& plan,
+void FrontierExplorer::stepExploring(const common::OccupancyMap& map, const geometry::Pose2D& robot,
+                                     GoalFeedback feedback, double now_s, const PlanFunction& plan,
                                      const NavigablePredicate& navigable, ExplorerStep* step) {
   step->frontiers = detector_.find(map, robot.x, robot.y, navigable);
   if (step->frontiers.status != FrontierStatus::kOk) {
@@ -358,7 +357,7 @@ void FrontierExplorer::stepExploring(const mapping::OccupancyMap& map,
   step->message = why + step->message;
 }
 
-void FrontierExplorer::stepReturningHome(const mapping::OccupancyMap& map,
+void FrontierExplorer::stepReturningHome(const common::OccupancyMap& map,
                                          const geometry::Pose2D& robot, GoalFeedback feedback,
                                          double now_s, const PlanFunction& plan,
                                          const NavigablePredicate& navigable, ExplorerStep* step) {
@@ -418,7 +417,7 @@ void FrontierExplorer::stepReturningHome(const mapping::OccupancyMap& map,
   if (step->message.empty()) step->message = "returning home";
 }
 
-ExplorerStep FrontierExplorer::update(const mapping::OccupancyMap& map,
+ExplorerStep FrontierExplorer::update(const common::OccupancyMap& map,
                                       const geometry::Pose2D& robot, GoalFeedback feedback,
                                       double now_s, const PlanFunction& plan,
                                       const NavigablePredicate& navigable) {

@@ -21,7 +21,7 @@ constexpr int kDy4[4] = {0, 0, 1, -1};
 
 }  // namespace
 
-WorldPoint cellCenter(const mapping::OccupancyMap& map, GridCell cell) {
+WorldPoint cellCenter(const common::OccupancyMap& map, GridCell cell) {
   const double lx = (cell.col + 0.5) * map.resolution_m;
   const double ly = (cell.row + 0.5) * map.resolution_m;
   const double c = std::cos(map.origin_yaw_rad);
@@ -29,7 +29,7 @@ WorldPoint cellCenter(const mapping::OccupancyMap& map, GridCell cell) {
   return WorldPoint{map.origin_x_m + c * lx - s * ly, map.origin_y_m + s * lx + c * ly};
 }
 
-GridCell worldToCell(const mapping::OccupancyMap& map, double x_m, double y_m) {
+GridCell worldToCell(const common::OccupancyMap& map, double x_m, double y_m) {
   const double dx = x_m - map.origin_x_m;
   const double dy = y_m - map.origin_y_m;
   const double c = std::cos(map.origin_yaw_rad);
@@ -74,7 +74,7 @@ const char* toString(FrontierStatus status) {
 
 FrontierDetector::FrontierDetector(const FrontierOptions& options) : options_(validated(options)) {}
 
-FrontierResult FrontierDetector::find(const mapping::OccupancyMap& map, double robot_x_m,
+FrontierResult FrontierDetector::find(const common::OccupancyMap& map, double robot_x_m,
                                       double robot_y_m, const NavigablePredicate& navigable) const {
   FrontierResult result;
   if (map.width <= 0 || map.height <= 0 || !(map.resolution_m > 0.0) ||

@@ -46,8 +46,8 @@ LocalizationHealthOptions validated(const LocalizationHealthOptions& o) {
 LocalizationHealth::LocalizationHealth(const LocalizationHealthOptions& options)
     : options_(validated(options)) {}
 
-void LocalizationHealth::setMap(const mapping::OccupancyMap& map) {
-  mapping::OccupancyMap geometry;
+void LocalizationHealth::setMap(const common::OccupancyMap& map) {
+  common::OccupancyMap geometry;
   geometry.width = map.width;
   geometry.height = map.height;
   geometry.resolution_m = map.resolution_m;

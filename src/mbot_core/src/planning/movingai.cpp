@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "mbot_core/mapping/map_io.h"
+#include "mbot_core/common/map_io.h"
 
 namespace mbot::planning {
 namespace {
@@ -76,8 +76,8 @@ bool parseDouble(const std::string& s, double* out) {
 
 }  // namespace
 
-bool parseMovingAiMap(const std::string& text, const std::string& source,
-                      mapping::OccupancyMap* out, std::string* error) {
+bool parseMovingAiMap(const std::string& text, const std::string& source, common::OccupancyMap* out,
+                      std::string* error) {
   const std::vector<std::string> lines = splitLines(text);
   int width = -1;
   int height = -1;
@@ -123,11 +123,11 @@ bool parseMovingAiMap(const std::string& text, const std::string& source,
   }
   ++i;  // past `map`
 
-  mapping::OccupancyMap map;
+  common::OccupancyMap map;
   map.width = width;
   map.height = height;
   map.resolution_m = 1.0;
-  map.cells.assign(static_cast<size_t>(width) * height, mapping::kOccupiedCell);
+  map.cells.assign(static_cast<size_t>(width) * height, common::kOccupiedCell);
   for (int y = 0; y < height; ++y, ++i) {
     if (i == lines.size()) {
       return fail(error, source + ": " + std::to_string(y) + " map rows, header says " +
@@ -141,12 +141,12 @@ bool parseMovingAiMap(const std::string& text, const std::string& source,
                              std::to_string(width));
     }
     for (int x = 0; x < width; ++x) {
-      int8_t value = mapping::kOccupiedCell;
+      int8_t value = common::kOccupiedCell;
       switch (row[x]) {
         case '.':
         case 'G':
         case 'S':
-          value = mapping::kFreeCell;
+          value = common::kFreeCell;
           break;
         case '@':
         case 'O':
@@ -170,9 +170,9 @@ bool parseMovingAiMap(const std::string& text, const std::string& source,
   return true;
 }
 
-bool loadMovingAiMap(const std::string& path, mapping::OccupancyMap* out, std::string* error) {
+bool loadMovingAiMap(const std::string& path, common::OccupancyMap* out, std::string* error) {
   std::string text;
-  if (!mapping::readFile(path, &text, error)) return false;
+  if (!common::readFile(path, &text, error)) return false;
   return parseMovingAiMap(text, path, out, error);
 }
 
@@ -238,12 +238,12 @@ bool parseMovingAiScenarios(const std::string& text, const std::string& source,
 bool loadMovingAiScenarios(const std::string& path, std::vector<MovingAiScenario>* out,
                            std::string* error) {
   std::string text;
-  if (!mapping::readFile(path, &text, error)) return false;
+  if (!common::readFile(path, &text, error)) return false;
   return parseMovingAiScenarios(text, path, out, error);
 }
 
 std::string checkScenariosFitMap(const std::vector<MovingAiScenario>& scenarios,
-                                 const mapping::OccupancyMap& map) {
+                                 const common::OccupancyMap& map) {
   for (size_t i = 0; i < scenarios.size(); ++i) {
     const MovingAiScenario& s = scenarios[i];
     if (s.map_width != map.width || s.map_height != map.height) {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "mbot_core/slam/likelihood_field.h"
+#include "mbot_core/common/distance_transform.h"
 
 namespace mbot::planning {
 
@@ -24,13 +24,13 @@ ObstacleDistanceGrid::ObstacleDistanceGrid(const ObstacleDistanceOptions& option
   if (!error.empty()) throw std::invalid_argument(error);
 }
 
-ObstacleDistanceGrid::ObstacleDistanceGrid(const mapping::OccupancyMap& map,
+ObstacleDistanceGrid::ObstacleDistanceGrid(const common::OccupancyMap& map,
                                            const ObstacleDistanceOptions& options)
     : ObstacleDistanceGrid(options) {
   setMap(map);
 }
 
-void ObstacleDistanceGrid::setMap(const mapping::OccupancyMap& map) {
+void ObstacleDistanceGrid::setMap(const common::OccupancyMap& map) {
   if (map.width < 0 || map.height < 0 ||
       map.cells.size() != static_cast<size_t>(map.width) * static_cast<size_t>(map.height)) {
     throw std::invalid_argument(
@@ -65,7 +65,7 @@ void ObstacleDistanceGrid::setMap(const mapping::OccupancyMap& map) {
   const int cap_cells = static_cast<int>(std::min(cap_cells_d, 1.0e6));
   const std::vector<float> sq =
       n == 0 ? std::vector<float>()
-             : slam::squaredDistanceTransform(obstacle_, width_, height_, cap_cells);
+             : common::squaredDistanceTransform(obstacle_, width_, height_, cap_cells);
   distance_m_.resize(n);
   const float max_d = static_cast<float>(options_.max_distance_m);
   for (size_t i = 0; i < n; ++i) {

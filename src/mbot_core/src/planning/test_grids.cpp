@@ -13,8 +13,8 @@ constexpr int kN = 200;  // cells per side
 constexpr double kResolutionM = 0.05;
 constexpr double kOriginM = -5.0;
 
-mapping::OccupancyMap makeMap(int8_t value) {
-  mapping::OccupancyMap m;
+common::OccupancyMap makeMap(int8_t value) {
+  common::OccupancyMap m;
   m.width = m.height = kN;
   m.resolution_m = kResolutionM;
   m.origin_x_m = m.origin_y_m = kOriginM;
@@ -22,27 +22,27 @@ mapping::OccupancyMap makeMap(int8_t value) {
   return m;
 }
 
-void setCell(mapping::OccupancyMap* m, int col, int row, int8_t value) {
+void setCell(common::OccupancyMap* m, int col, int row, int8_t value) {
   if (m->inBounds(col, row)) m->cells[static_cast<size_t>(row) * m->width + col] = value;
 }
 
 // Cells col0..col1 x row0..row1 (inclusive).
-void fillBox(mapping::OccupancyMap* m, int col0, int row0, int col1, int row1,
-             int8_t value = mapping::kOccupiedCell) {
+void fillBox(common::OccupancyMap* m, int col0, int row0, int col1, int row1,
+             int8_t value = common::kOccupiedCell) {
   for (int r = row0; r <= row1; ++r) {
     for (int c = col0; c <= col1; ++c) setCell(m, c, r, value);
   }
 }
 
 // The one-cell outline of the box col0..col1 x row0..row1.
-void outlineBox(mapping::OccupancyMap* m, int col0, int row0, int col1, int row1) {
+void outlineBox(common::OccupancyMap* m, int col0, int row0, int col1, int row1) {
   fillBox(m, col0, row0, col1, row0);
   fillBox(m, col0, row1, col1, row1);
   fillBox(m, col0, row0, col0, row1);
   fillBox(m, col1, row0, col1, row1);
 }
 
-void arenaWalls(mapping::OccupancyMap* m) { outlineBox(m, 0, 0, kN - 1, kN - 1); }
+void arenaWalls(common::OccupancyMap* m) { outlineBox(m, 0, 0, kN - 1, kN - 1); }
 
 // Centre of cell (col, row) of the generated geometry (also off the map).
 WorldPoint at(int col, int row) {
@@ -54,7 +54,7 @@ TestGridQuery query(int c0, int r0, int c1, int r1, PlanStatus expected, const c
 }
 
 TestGrid emptyGrid() {
-  TestGrid g{"empty", makeMap(mapping::kFreeCell), {}};
+  TestGrid g{"empty", makeMap(common::kFreeCell), {}};
   g.queries = {
       query(20, 100, 180, 100, PlanStatus::kOk, "left to right"),
       query(100, 20, 100, 180, PlanStatus::kOk, "bottom to top"),
@@ -68,7 +68,7 @@ TestGrid emptyGrid() {
 }
 
 TestGrid filledGrid() {
-  TestGrid g{"filled", makeMap(mapping::kOccupiedCell), {}};
+  TestGrid g{"filled", makeMap(common::kOccupiedCell), {}};
   g.queries = {
       query(20, 100, 180, 100, PlanStatus::kStartInObstacle, "left to right"),
       query(100, 20, 100, 180, PlanStatus::kStartInObstacle, "bottom to top"),
@@ -81,8 +81,8 @@ TestGrid filledGrid() {
 
 // An arena split by a 0.2 m wall (columns 98..101) with a gap of `gap_cells` rows centred on
 // row 100.
-mapping::OccupancyMap constrictionMap(int gap_cells) {
-  mapping::OccupancyMap m = makeMap(mapping::kFreeCell);
+common::OccupancyMap constrictionMap(int gap_cells) {
+  common::OccupancyMap m = makeMap(common::kFreeCell);
   arenaWalls(&m);
   const int gap0 = 100 - gap_cells / 2;
   fillBox(&m, 98, 0, 101, gap0 - 1);
@@ -95,7 +95,7 @@ TestGrid narrowGrid() {
   // is a 2-cell (0.1 m) slit in its left wall: its cells are at most 0.05 m from a wall.
   TestGrid g{"narrow", constrictionMap(6), {}};
   outlineBox(&g.map, 140, 140, 179, 179);
-  fillBox(&g.map, 140, 159, 140, 160, mapping::kFreeCell);
+  fillBox(&g.map, 140, 159, 140, 160, common::kFreeCell);
   g.queries = {
       query(50, 50, 150, 50, PlanStatus::kOk, "bottom left to bottom right through the gap"),
       query(50, 150, 150, 100, PlanStatus::kOk, "top left to the right half"),
@@ -128,14 +128,14 @@ TestGrid wideGrid() {
 }
 
 TestGrid convexGrid() {
-  TestGrid g{"convex", makeMap(mapping::kFreeCell), {}};
+  TestGrid g{"convex", makeMap(common::kFreeCell), {}};
   arenaWalls(&g.map);
   // Disc: centre cell (70, 120), radius 30 cells (1.5 m), by cell centre.
   for (int r = 0; r < kN; ++r) {
     for (int c = 0; c < kN; ++c) {
       const int dc = c - 70;
       const int dr = r - 120;
-      if (dc * dc + dr * dr <= 30 * 30) setCell(&g.map, c, r, mapping::kOccupiedCell);
+      if (dc * dc + dr * dr <= 30 * 30) setCell(&g.map, c, r, common::kOccupiedCell);
     }
   }
   // Triangle with corners (120, 110), (180, 110), (150, 170): inside all three edges.
@@ -150,7 +150,7 @@ TestGrid convexGrid() {
                            static_cast<long>(b[1] - a[1]) * (c - a[0]);
         if (cross < 0) inside = false;  // corners are counter-clockwise
       }
-      if (inside) setCell(&g.map, c, r, mapping::kOccupiedCell);
+      if (inside) setCell(&g.map, c, r, common::kOccupiedCell);
     }
   }
   // Rectangle 1.5 m x 1 m.
@@ -170,26 +170,26 @@ TestGrid convexGrid() {
 }
 
 TestGrid mazeGrid() {
-  TestGrid g{"maze", makeMap(mapping::kFreeCell), {}};
+  TestGrid g{"maze", makeMap(common::kFreeCell), {}};
   constexpr int kCells = 20;          // maze cells per side
   constexpr int kSize = kN / kCells;  // 10 grid cells = 0.5 m
   // Walls on the lattice k * kSize and along the far edges.
   for (int i = 0; i < kN; ++i) {
     for (int k = 0; k < kN; k += kSize) {
-      setCell(&g.map, k, i, mapping::kOccupiedCell);
-      setCell(&g.map, i, k, mapping::kOccupiedCell);
+      setCell(&g.map, k, i, common::kOccupiedCell);
+      setCell(&g.map, i, k, common::kOccupiedCell);
     }
-    setCell(&g.map, kN - 1, i, mapping::kOccupiedCell);
-    setCell(&g.map, i, kN - 1, mapping::kOccupiedCell);
+    setCell(&g.map, kN - 1, i, common::kOccupiedCell);
+    setCell(&g.map, i, kN - 1, common::kOccupiedCell);
   }
   // Opens the wall between 4-neighbouring maze cells (cx, cy) and (nx, ny).
   const auto open = [&g](int cx, int cy, int nx, int ny) {
     if (nx != cx) {
       const int col = std::max(cx, nx) * kSize;
-      fillBox(&g.map, col, cy * kSize + 1, col, (cy + 1) * kSize - 1, mapping::kFreeCell);
+      fillBox(&g.map, col, cy * kSize + 1, col, (cy + 1) * kSize - 1, common::kFreeCell);
     } else {
       const int row = std::max(cy, ny) * kSize;
-      fillBox(&g.map, cx * kSize + 1, row, (cx + 1) * kSize - 1, row, mapping::kFreeCell);
+      fillBox(&g.map, cx * kSize + 1, row, (cx + 1) * kSize - 1, row, common::kFreeCell);
     }
   };
   // Recursive backtracker from maze cell (0, 0). rng() % n instead of a distribution class:
@@ -238,7 +238,7 @@ TestGrid mazeGrid() {
   return g;
 }
 
-bool isObstacleCell(const mapping::OccupancyMap& map, const ObstacleDistanceOptions& o, int col,
+bool isObstacleCell(const common::OccupancyMap& map, const ObstacleDistanceOptions& o, int col,
                     int row) {
   if (!map.inBounds(col, row)) return false;
   const int v = map.at(col, row);
@@ -247,7 +247,7 @@ bool isObstacleCell(const mapping::OccupancyMap& map, const ObstacleDistanceOpti
 
 // On the map, not an obstacle, and no obstacle cell centre closer than min_clearance_m (brute
 // force over the square of cells that could be that close).
-bool isSafe(const mapping::OccupancyMap& map, const ObstacleDistanceOptions& o,
+bool isSafe(const common::OccupancyMap& map, const ObstacleDistanceOptions& o,
             double min_clearance_m, int col, int row) {
   if (!map.inBounds(col, row) || isObstacleCell(map, o, col, row)) return false;
   const int reach = static_cast<int>(std::ceil(min_clearance_m / map.resolution_m));
@@ -265,7 +265,7 @@ std::string cellText(const Cell& c) {
 }
 
 // World point -> continuous grid coordinates (cell (c, r) is the square [c, c+1) x [r, r+1)).
-void toGrid(const mapping::OccupancyMap& map, const WorldPoint& p, double* u, double* v) {
+void toGrid(const common::OccupancyMap& map, const WorldPoint& p, double* u, double* v) {
   const double dx = p.x_m - map.origin_x_m;
   const double dy = p.y_m - map.origin_y_m;
   const double c = std::cos(map.origin_yaw_rad);
@@ -274,7 +274,7 @@ void toGrid(const mapping::OccupancyMap& map, const WorldPoint& p, double* u, do
   *v = (-s * dx + c * dy) / map.resolution_m;
 }
 
-Cell cellOf(const mapping::OccupancyMap& map, const WorldPoint& p) {
+Cell cellOf(const common::OccupancyMap& map, const WorldPoint& p) {
   double u = 0.0;
   double v = 0.0;
   toGrid(map, p, &u, &v);
@@ -318,7 +318,7 @@ std::vector<TestGrid> makeTestGrids() {
   return grids;
 }
 
-std::string checkPlannedPath(const mapping::OccupancyMap& map,
+std::string checkPlannedPath(const common::OccupancyMap& map,
                              const ObstacleDistanceOptions& obstacle_options,
                              double min_clearance_m, const Cell& start, const Cell& goal,
                              const std::vector<Cell>& cells,

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mbot_core/sim/random.h"
+#include "mbot_core/common/random.h"
 
 namespace mbot::sim {
 namespace {
@@ -44,7 +44,7 @@ void Battery::step(double dt_s, double load, std::mt19937_64& rng) {
       3600.0;
   open_circuit_v_ = std::max(params_.empty_voltage_v, open_circuit_v_ - drain_v_per_s * dt_s);
   double v = open_circuit_v_ - params_.sag_v_full_load * l;
-  if (params_.noise_stddev_v > 0.0) v += params_.noise_stddev_v * gaussian(rng);
+  if (params_.noise_stddev_v > 0.0) v += params_.noise_stddev_v * common::gaussian(rng);
   volts_ = v;
 }
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "mbot_core/sim/random.h"
+#include "mbot_core/common/random.h"
 
 namespace mbot::sim {
 namespace {
@@ -57,22 +57,24 @@ void Imu::update(double dt_s, const std::array<double, 3>& true_rate_radps,
   const double walk = params_.gyro_bias_walk_radps_per_sqrt_s * std::sqrt(dt_s);
   const double alpha = -std::expm1(-2.0 * M_PI * params_.accel_bandwidth_hz * dt_s);
   for (int i = 0; i < 3; ++i) {
-    if (walk > 0.0) gyro_bias_[i] += walk * gaussian(rng);
+    if (walk > 0.0) gyro_bias_[i] += walk * common::gaussian(rng);
     double g = true_rate_radps[i] + gyro_bias_[i];
-    if (params_.gyro_noise_stddev_radps > 0.0) g += params_.gyro_noise_stddev_radps * gaussian(rng);
+    if (params_.gyro_noise_stddev_radps > 0.0)
+      g += params_.gyro_noise_stddev_radps * common::gaussian(rng);
     sample_.gyro_radps[i] = g;
 
     accel_filtered_[i] += alpha * (true_accel_mps2[i] - accel_filtered_[i]);
     double a = accel_filtered_[i] + params_.accel_bias_mps2[i];
     if (i == 2) a += params_.gravity_mps2;
-    if (params_.accel_noise_stddev_mps2 > 0.0) a += params_.accel_noise_stddev_mps2 * gaussian(rng);
+    if (params_.accel_noise_stddev_mps2 > 0.0)
+      a += params_.accel_noise_stddev_mps2 * common::gaussian(rng);
     sample_.accel_mps2[i] = a;
   }
   double t =
       params_.temperature_final_c + (params_.temperature_start_c - params_.temperature_final_c) *
                                         std::exp(-elapsed_s_ / params_.temperature_time_constant_s);
   if (params_.temperature_noise_stddev_c > 0.0) {
-    t += params_.temperature_noise_stddev_c * gaussian(rng);
+    t += params_.temperature_noise_stddev_c * common::gaussian(rng);
   }
   sample_.temperature_c = t;
 }

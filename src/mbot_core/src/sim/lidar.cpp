@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "mbot_core/sim/random.h"
+#include "mbot_core/common/random.h"
 
 namespace mbot::sim {
 namespace {
@@ -91,13 +91,13 @@ void Lidar::advance(double t0_s, double t1_s,
     const double angle = laser.theta + angleMin() + (next_ray_ % n) * angleIncrement();
     float range = inf;
     const bool dropout =
-        params_.dropout_probability > 0.0 && uniform01(rng) < params_.dropout_probability;
+        params_.dropout_probability > 0.0 && common::uniform01(rng) < params_.dropout_probability;
     if (!dropout) {
       const double truth = world.castRay(laser.x, laser.y, angle, params_.range_max_m);
       if (truth >= params_.range_min_m && truth < params_.range_max_m) {
         const double sigma = params_.range_noise_stddev_m + params_.range_noise_fraction * truth;
         double r = truth;
-        if (sigma > 0.0) r += sigma * gaussian(rng);
+        if (sigma > 0.0) r += sigma * common::gaussian(rng);
         range = static_cast<float>(std::clamp(r, params_.range_min_m, params_.range_max_m));
       }
     }

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mbot_core/common/random.h"
 #include "mbot_core/geometry/angles.h"
-#include "mbot_core/sim/random.h"
 
 namespace mbot::sim {
 namespace {
@@ -62,7 +62,7 @@ void Robot::step(double duty_left, double duty_right, double dt_s, const World& 
   for (int i = 0; i < 2; ++i) {
     wheel_angle_rad_[i] += dphi[i];
     double slip = params_.slip_mean;
-    if (params_.slip_stddev > 0.0) slip += params_.slip_stddev * gaussian(rng);
+    if (params_.slip_stddev > 0.0) slip += params_.slip_stddev * common::gaussian(rng);
     traction[i] = 1.0 - std::clamp(slip, 0.0, 1.0);
   }
   // Forward travel of each contact patch (the right wheel's outward axis points right).

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "mbot_core/common/random.h"
 #include "mbot_core/geometry/angles.h"
-#include "mbot_core/sim/random.h"
 
 namespace mbot::sim {
 namespace {
@@ -97,10 +97,10 @@ Simulator::Simulator(Unchecked, const SimulatorOptions& options, World world)
       battery_(options.battery),
       // The head is already spinning at t = 0; its first ray falls in the first step.
       lidar_(options.lidar, 1.0 / (options.lidar.rate_hz * options.lidar.rays_per_revolution)),
-      robot_rng_(deriveSeed(options.seed, kRobotStream)),
-      imu_rng_(deriveSeed(options.seed, kImuStream)),
-      battery_rng_(deriveSeed(options.seed, kBatteryStream)),
-      lidar_rng_(deriveSeed(options.seed, kLidarStream)) {}
+      robot_rng_(common::deriveSeed(options.seed, kRobotStream)),
+      imu_rng_(common::deriveSeed(options.seed, kImuStream)),
+      battery_rng_(common::deriveSeed(options.seed, kBatteryStream)),
+      lidar_rng_(common::deriveSeed(options.seed, kLidarStream)) {}
 
 void Simulator::setDuty(float left, float right) { duty_ = {left, right}; }
 

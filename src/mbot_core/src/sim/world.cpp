@@ -14,7 +14,7 @@ constexpr double kCornerTolerance = 1e-9;
 
 }  // namespace
 
-std::string World::validateMap(const mapping::OccupancyMap& map) {
+std::string World::validateMap(const common::OccupancyMap& map) {
   if (map.width <= 0 || map.height <= 0) return "map has no cells";
   if (map.cells.size() != static_cast<size_t>(map.width) * map.height) {
     return "map size " + std::to_string(map.width) + "x" + std::to_string(map.height) +
@@ -30,7 +30,7 @@ std::string World::validateMap(const mapping::OccupancyMap& map) {
   return "";
 }
 
-World::World(mapping::OccupancyMap map) : map_(std::move(map)) {
+World::World(common::OccupancyMap map) : map_(std::move(map)) {
   const std::string error = validateMap(map_);
   if (!error.empty()) throw std::invalid_argument("World: " + error);
   solid_.resize(map_.cells.size());

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "mbot_core/common/random.h"
 #include "mbot_core/geometry/angles.h"
-#include "mbot_core/sim/random.h"
 
 namespace mbot::slam {
 namespace {
@@ -80,9 +80,10 @@ geometry::Pose2D ActionModel::sample(const geometry::Pose2D& particle, const Mot
   const double min_var_xy = options_.min_std_xy_m * options_.min_std_xy_m;
   // Eq. 7, with N(0, k|x|) read as variance k|x|.
   const double e1 =
-      std::sqrt(options_.k1 * std::abs(inc.alpha_rad) + min_var_theta) * sim::gaussian(rng);
-  const double e2 = std::sqrt(options_.k2 * std::abs(inc.ds_m) + min_var_xy) * sim::gaussian(rng);
-  const double e3 = std::sqrt(options_.k1 * std::abs(rot2) + min_var_theta) * sim::gaussian(rng);
+      std::sqrt(options_.k1 * std::abs(inc.alpha_rad) + min_var_theta) * common::gaussian(rng);
+  const double e2 =
+      std::sqrt(options_.k2 * std::abs(inc.ds_m) + min_var_xy) * common::gaussian(rng);
+  const double e3 = std::sqrt(options_.k1 * std::abs(rot2) + min_var_theta) * common::gaussian(rng);
   // Eq. 8.
   const double heading = particle.theta + inc.alpha_rad + e1;
   const double ds = inc.ds_m + e2;

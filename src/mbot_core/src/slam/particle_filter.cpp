@@ -6,8 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "mbot_core/common/random.h"
 #include "mbot_core/geometry/angles.h"
-#include "mbot_core/sim/random.h"
 
 namespace mbot::slam {
 namespace {
@@ -121,7 +121,7 @@ void ParticleFilter::setOptions(const ParticleFilterOptions& options) {
   computeEstimate();
 }
 
-size_t ParticleFilter::setFreeSpace(const mapping::OccupancyMap& map) {
+size_t ParticleFilter::setFreeSpace(const common::OccupancyMap& map) {
   free_cells_.clear();
   free_cell_size_m_ = map.resolution_m;
   free_cell_cos_ = std::cos(map.origin_yaw_rad);
@@ -140,7 +140,7 @@ size_t ParticleFilter::setFreeSpace(const mapping::OccupancyMap& map) {
   return free_cells_.size();
 }
 
-size_t ParticleFilter::setFreeSpace(const mapping::LogOddsGrid& grid) {
+size_t ParticleFilter::setFreeSpace(const common::LogOddsGrid& grid) {
   free_cells_.clear();
   free_cell_size_m_ = grid.resolutionM();
   free_cell_cos_ = 1.0;
@@ -157,7 +157,7 @@ size_t ParticleFilter::setFreeSpace(const mapping::LogOddsGrid& grid) {
   return free_cells_.size();
 }
 
-void ParticleFilter::buildFitModels(const mapping::OccupancyMap& map) {
+void ParticleFilter::buildFitModels(const common::OccupancyMap& map) {
   if (&map != &fit_map_) fit_map_ = map;
   // Per ray log(exp(-d^2 / (2 sigma^2)) + 0.05): 0 on a wall, log(1.05) at most, about
   // log(0.05) = -3 beyond 3 sigma or off the map. exp(mean) is the fit in (0.05, 1.05].
@@ -256,10 +256,10 @@ void ParticleFilter::globalSearch(UpdateResult* result) {
 
 geometry::Pose2D ParticleFilter::randomFreePose() {
   const size_t n = free_cells_.size();
-  const size_t k = std::min(n - 1, static_cast<size_t>(sim::uniform01(rng_) * n));
-  const double u = sim::uniform01(rng_) * free_cell_size_m_;
-  const double v = sim::uniform01(rng_) * free_cell_size_m_;
-  const double theta = geometry::wrapAngle(-M_PI + 2.0 * M_PI * sim::uniform01(rng_));
+  const size_t k = std::min(n - 1, static_cast<size_t>(common::uniform01(rng_) * n));
+  const double u = common::uniform01(rng_) * free_cell_size_m_;
+  const double v = common::uniform01(rng_) * free_cell_size_m_;
+  const double theta = geometry::wrapAngle(-M_PI + 2.0 * M_PI * common::uniform01(rng_));
   return {free_cells_[k].x_m + free_cell_cos_ * u - free_cell_sin_ * v,
           free_cells_[k].y_m + free_cell_sin_ * u + free_cell_cos_ * v, theta};
 }
@@ -273,9 +273,10 @@ void ParticleFilter::initializeAroundPose(const geometry::Pose2D& mean, double s
                                           double std_y_m, double std_theta_rad) {
   const double w = 1.0 / particles_.size();
   for (Particle& p : particles_) {
-    p.pose.x = mean.x + std::abs(std_x_m) * sim::gaussian(rng_);
-    p.pose.y = mean.y + std::abs(std_y_m) * sim::gaussian(rng_);
-    p.pose.theta = geometry::wrapAngle(mean.theta + std::abs(std_theta_rad) * sim::gaussian(rng_));
+    p.pose.x = mean.x + std::abs(std_x_m) * common::gaussian(rng_);
+    p.pose.y = mean.y + std::abs(std_y_m) * common::gaussian(rng_);
+    p.pose.theta =
+        geometry::wrapAngle(mean.theta + std::abs(std_theta_rad) * common::gaussian(rng_));
     p.weight = w;
   }
   onInitialized();
@@ -306,7 +307,7 @@ void ParticleFilter::setNumParticles(int n) {
   if (static_cast<size_t>(n) == particles_.size()) return;
   weights_.resize(particles_.size());
   for (size_t i = 0; i < particles_.size(); ++i) weights_[i] = particles_[i].weight;
-  lowVarianceResampleIndices(weights_, n, sim::uniform01(rng_), &indices_);
+  lowVarianceResampleIndices(weights_, n, common::uniform01(rng_), &indices_);
   scratch_particles_.resize(n);
   for (int m = 0; m < n; ++m) {
     scratch_particles_[m] = particles_[indices_[m]];
@@ -357,12 +358,12 @@ void ParticleFilter::resample(double random_probability, const LikelihoodField& 
   const size_t n = particles_.size();
   weights_.resize(n);
   for (size_t i = 0; i < n; ++i) weights_[i] = particles_[i].weight;
-  lowVarianceResampleIndices(weights_, n, sim::uniform01(rng_), &indices_);
+  lowVarianceResampleIndices(weights_, n, common::uniform01(rng_), &indices_);
   scratch_particles_.resize(n);
   const double w = 1.0 / n;
   int random = 0;
   for (size_t m = 0; m < n; ++m) {
-    if (random_probability > 0.0 && sim::uniform01(rng_) < random_probability) {
+    if (random_probability > 0.0 && common::uniform01(rng_) < random_probability) {
       // Sensor-based injection: the best of injection_candidates uniform free poses for the
       // current scan (1 = Thrun's uniform injection). A kidnapped robot's new pose is a speck
       // in (x, y, theta); scoring candidates finds it in a few updates instead of hundreds.
@@ -405,10 +406,10 @@ void ParticleFilter::resample(double random_probability, const LikelihoodField& 
       const geometry::Pose2D& h = hypotheses_[j % hypotheses_.size()].second;
       const size_t m = slots == static_cast<int>(n)
                            ? static_cast<size_t>(j)
-                           : std::min(n - 1, static_cast<size_t>(sim::uniform01(rng_) * n));
-      scratch_particles_[m].pose = {h.x + 0.01 * sim::gaussian(rng_),
-                                    h.y + 0.01 * sim::gaussian(rng_),
-                                    geometry::wrapAngle(h.theta + 0.01 * sim::gaussian(rng_))};
+                           : std::min(n - 1, static_cast<size_t>(common::uniform01(rng_) * n));
+      scratch_particles_[m].pose = {h.x + 0.01 * common::gaussian(rng_),
+                                    h.y + 0.01 * common::gaussian(rng_),
+                                    geometry::wrapAngle(h.theta + 0.01 * common::gaussian(rng_))};
     }
     result->search_particles = slots;
   }
@@ -418,7 +419,7 @@ void ParticleFilter::resample(double random_probability, const LikelihoodField& 
   result->random_particles = random;
 }
 
-UpdateResult ParticleFilter::update(const geometry::Pose2D& odom, const LaserRays& rays,
+UpdateResult ParticleFilter::update(const geometry::Pose2D& odom, const common::LaserRays& rays,
                                     const LikelihoodField& model) {
   UpdateResult result;
   result.moved = action_->updateOdometry(odom);

@@ -102,7 +102,7 @@ PoseGraphBackend::PoseGraphBackend(const PoseGraphBackendOptions& options)
 PoseGraphBackend::~PoseGraphBackend() = default;
 
 BackendStep PoseGraphBackend::addScan(double stamp_s, const Pose2D& frontend_pose,
-                                      const LaserRays& rays, const Pose2D* odom) {
+                                      const common::LaserRays& rays, const Pose2D* odom) {
   if (odom && !finitePose(*odom)) odom = nullptr;
   BackendStep step;
   if (!finitePose(frontend_pose)) {
@@ -136,7 +136,7 @@ BackendStep PoseGraphBackend::addScan(double stamp_s, const Pose2D& frontend_pos
 }
 
 void PoseGraphBackend::addKeyframe(double stamp_s, const Pose2D& frontend_pose,
-                                   const LaserRays& rays, const Pose2D* odom) {
+                                   const common::LaserRays& rays, const Pose2D* odom) {
   Keyframe kf;
   kf.stamp_s = stamp_s;
   kf.has_odom = odom != nullptr;
@@ -145,7 +145,7 @@ void PoseGraphBackend::addKeyframe(double stamp_s, const Pose2D& frontend_pose,
   kf.rays = rays;
   std::vector<Point2> hits;
   hits.reserve(rays.rays.size());
-  for (const LaserRay& r : rays.rays) {
+  for (const common::LaserRay& r : rays.rays) {
     if (r.hit) hits.push_back({r.end_x, r.end_y});
   }
   kf.points = thinPoints(hits, options_.point_spacing_m);
@@ -363,13 +363,13 @@ std::vector<std::pair<int, int>> PoseGraphBackend::closures() const {
   return out;
 }
 
-std::unique_ptr<mapping::LogOddsGrid> PoseGraphBackend::rebuildMap(
-    const mapping::LogOddsGridOptions& grid, const mapping::MapperOptions& mapper,
-    const mapping::GridGrowthOptions* growth) const {
-  auto out = std::make_unique<mapping::LogOddsGrid>(grid);
-  mapping::Mapper m(mapper);
+std::unique_ptr<common::LogOddsGrid> PoseGraphBackend::rebuildMap(
+    const common::LogOddsGridOptions& grid, const slam::MapperOptions& mapper,
+    const common::GridGrowthOptions* growth) const {
+  auto out = std::make_unique<common::LogOddsGrid>(grid);
+  slam::Mapper m(mapper);
   if (growth) {
-    mapping::CellBox box;
+    common::CellBox box;
     for (size_t i = 0; i < keyframes_.size(); ++i) {
       box.add(m.rayCells(graph_.pose(static_cast<int>(i)), keyframes_[i].rays, *out));
     }

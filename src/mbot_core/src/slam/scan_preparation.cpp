@@ -11,7 +11,7 @@ bool finitePose(const geometry::Pose2D& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
 }
 
-// Range rules shared with mapping::Mapper::integrateScan.
+// Range rules shared with slam::Mapper::integrateScan.
 struct RangeRules {
   double min_r;        // below: skipped
   double clear_r;      // length of a ray that returned beyond max_range_m
@@ -65,7 +65,7 @@ ScanPreparer::ScanPreparer(const ScanPreparationOptions& options) : options_(opt
 ScanPreparationStats ScanPreparer::prepare(const LaserScan& scan,
                                            const geometry::Pose2D& laser_in_body,
                                            double reference_time_s, const OdomHistory* odom,
-                                           LaserRays* out) const {
+                                           common::LaserRays* out) const {
   ScanPreparationStats stats;
   out->stamp_s = reference_time_s;
   out->rays.clear();
@@ -137,7 +137,7 @@ ScanPreparationStats ScanPreparer::prepare(const LaserScan& scan,
       laser = geometry::compose(geometry::compose(odom_to_ref, body_in_odom), laser_in_body);
     }
     const double bearing = laser.theta + scan.angle_min + k * scan.angle_increment;
-    LaserRay ray;
+    common::LaserRay ray;
     ray.origin_x = static_cast<float>(laser.x);
     ray.origin_y = static_cast<float>(laser.y);
     ray.end_x = static_cast<float>(laser.x + length * std::cos(bearing));
@@ -156,7 +156,7 @@ ScanPreparationStats ScanPreparer::prepare(const LaserScan& scan,
 
 ScanPreparationStats prepareScan(const LaserScan& scan, const geometry::Pose2D& laser_in_body,
                                  double reference_time_s, const OdomHistory* odom,
-                                 const ScanPreparationOptions& options, LaserRays* out) {
+                                 const ScanPreparationOptions& options, common::LaserRays* out) {
   return ScanPreparer(options).prepare(scan, laser_in_body, reference_time_s, odom, out);
 }
 

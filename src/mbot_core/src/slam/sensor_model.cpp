@@ -4,13 +4,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "mbot_core/common/distance_transform.h"
+
 namespace mbot::slam {
 namespace {
 
 bool finitePositive(double v) { return std::isfinite(v) && v > 0.0; }
 
 // Whether the table of `field` was built for exactly this grid's geometry.
-bool sameGeometry(const LikelihoodField& field, const mapping::LogOddsGrid& grid) {
+bool sameGeometry(const LikelihoodField& field, const common::LogOddsGrid& grid) {
   return field.hasMap() && field.width() == grid.width() && field.height() == grid.height() &&
          field.resolutionM() == grid.resolutionM() && field.origin().x == grid.originXM() &&
          field.origin().y == grid.originYM() && field.origin().theta == 0.0;
@@ -44,11 +46,11 @@ void SimplifiedLikelihoodField::buildTable(int width, int height, double resolut
                                            const geometry::Pose2D& origin,
                                            const LogOddsAt& log_odds_at) {
   resetGeometry(width, height, resolution_m, origin, 0.0f);
-  fillTable(mapping::CellBox{0, 0, width - 1, height - 1}, log_odds_at);
+  fillTable(common::CellBox{0, 0, width - 1, height - 1}, log_odds_at);
 }
 
 template <typename LogOddsAt>
-void SimplifiedLikelihoodField::fillTable(const mapping::CellBox& cells,
+void SimplifiedLikelihoodField::fillTable(const common::CellBox& cells,
                                           const LogOddsAt& log_odds_at) {
   const float zeta = static_cast<float>(options_.zeta);
   const float inv_t = static_cast<float>(1.0 / options_.temperature);
@@ -73,7 +75,7 @@ void SimplifiedLikelihoodField::fillTable(const mapping::CellBox& cells,
   }
 }
 
-void SimplifiedLikelihoodField::setMap(const mapping::LogOddsGrid& grid) {
+void SimplifiedLikelihoodField::setMap(const common::LogOddsGrid& grid) {
   // LogOddsGrid::at() is 0 outside the grid: a missing neighbour contributes nothing.
   buildTable(grid.width(), grid.height(), grid.resolutionM(),
              geometry::Pose2D{grid.originXM(), grid.originYM(), 0.0},
@@ -81,19 +83,19 @@ void SimplifiedLikelihoodField::setMap(const mapping::LogOddsGrid& grid) {
   from_grid_ = true;
 }
 
-void SimplifiedLikelihoodField::updateMap(const mapping::LogOddsGrid& grid,
-                                          const mapping::CellBox& changed) {
+void SimplifiedLikelihoodField::updateMap(const common::LogOddsGrid& grid,
+                                          const common::CellBox& changed) {
   if (!from_grid_ || !sameGeometry(*this, grid)) {
     setMap(grid);
     return;
   }
   // A cell's entry reads the cell and its (+1, +1) and (-1, -1) neighbours.
-  const mapping::CellBox cells = changed.dilated(1).clipped(grid.width(), grid.height());
+  const common::CellBox cells = changed.dilated(1).clipped(grid.width(), grid.height());
   if (cells.empty()) return;
   fillTable(cells, [&grid](int col, int row) { return grid.at(col, row); });
 }
 
-void SimplifiedLikelihoodField::setMap(const mapping::OccupancyMap& map) {
+void SimplifiedLikelihoodField::setMap(const common::OccupancyMap& map) {
   const float occupied = static_cast<float>(options_.known_map_occupied_log_odds);
   buildTable(
       map.width, map.height, map.resolution_m,
@@ -123,7 +125,7 @@ GaussianLikelihoodField::GaussianLikelihoodField(const GaussianLikelihoodFieldOp
   setRayOptions(options_.rays);
 }
 
-void GaussianLikelihoodField::setMap(const mapping::OccupancyMap& map) {
+void GaussianLikelihoodField::setMap(const common::OccupancyMap& map) {
   const size_t n = static_cast<size_t>(std::max(map.width, 0)) * std::max(map.height, 0);
   occupied_scratch_.resize(n);
   for (size_t i = 0; i < n && i < map.cells.size(); ++i) {
@@ -134,7 +136,7 @@ void GaussianLikelihoodField::setMap(const mapping::OccupancyMap& map) {
   from_grid_ = false;
 }
 
-void GaussianLikelihoodField::setMap(const mapping::LogOddsGrid& grid) {
+void GaussianLikelihoodField::setMap(const common::LogOddsGrid& grid) {
   const int w = grid.width();
   const int h = grid.height();
   const float threshold = grid.options().occupied_threshold;
@@ -149,8 +151,8 @@ void GaussianLikelihoodField::setMap(const mapping::LogOddsGrid& grid) {
   from_grid_ = true;
 }
 
-void GaussianLikelihoodField::updateMap(const mapping::LogOddsGrid& grid,
-                                        const mapping::CellBox& changed) {
+void GaussianLikelihoodField::updateMap(const common::LogOddsGrid& grid,
+                                        const common::CellBox& changed) {
   if (!from_grid_ || !sameGeometry(*this, grid) ||
       squared_distance_.size() != occupied_scratch_.size()) {
     setMap(grid);
@@ -158,7 +160,7 @@ void GaussianLikelihoodField::updateMap(const mapping::LogOddsGrid& grid,
   }
   const int w = grid.width();
   const int h = grid.height();
-  const mapping::CellBox cells = changed.clipped(w, h);
+  const common::CellBox cells = changed.clipped(w, h);
   if (cells.empty()) return;
   const float threshold = grid.options().occupied_threshold;
   for (int row = cells.min_row; row <= cells.max_row; ++row) {
@@ -170,8 +172,8 @@ void GaussianLikelihoodField::updateMap(const mapping::LogOddsGrid& grid,
   // A capped distance changes only within cap cells of a changed cell, and every occupied cell
   // within cap of those lies in the window: the window's transform is exact there.
   const int cap = cap_cells_;
-  const mapping::CellBox out = cells.dilated(cap).clipped(w, h);
-  const mapping::CellBox win = cells.dilated(2 * cap).clipped(w, h);
+  const common::CellBox out = cells.dilated(cap).clipped(w, h);
+  const common::CellBox win = cells.dilated(2 * cap).clipped(w, h);
   const int ww = win.max_col - win.min_col + 1;
   const int wh = win.max_row - win.min_row + 1;
   window_occupied_.resize(static_cast<size_t>(ww) * wh);
@@ -180,7 +182,7 @@ void GaussianLikelihoodField::updateMap(const mapping::LogOddsGrid& grid,
         &occupied_scratch_[static_cast<size_t>(row + win.min_row) * w + win.min_col];
     std::copy_n(from, ww, window_occupied_.begin() + static_cast<size_t>(row) * ww);
   }
-  const std::vector<float> d2 = squaredDistanceTransform(window_occupied_, ww, wh, cap);
+  const std::vector<float> d2 = common::squaredDistanceTransform(window_occupied_, ww, wh, cap);
   for (int row = out.min_row; row <= out.max_row; ++row) {
     const float* src = d2.data() + static_cast<size_t>(row - win.min_row) * ww;
     float* dst = &squared_distance_[static_cast<size_t>(row) * w];
@@ -207,7 +209,7 @@ void GaussianLikelihoodField::buildTable(int width, int height, double resolutio
   const double edge = options_.distance_to_cell_edge ? 0.5 : 0.0;
   const int cap_cells = capCells(resolution_m);
   cap_cells_ = cap_cells;
-  squared_distance_ = squaredDistanceTransform(occupied_scratch_, width, height, cap_cells);
+  squared_distance_ = common::squaredDistanceTransform(occupied_scratch_, width, height, cap_cells);
 
   const double z_rand_term = options_.z_rand / options_.range_max_m;
   const double inv_two_sigma2 = 1.0 / (2.0 * options_.sigma_hit_m * options_.sigma_hit_m);

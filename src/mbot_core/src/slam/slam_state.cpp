@@ -4,7 +4,7 @@
 #include <cstring>
 #include <type_traits>
 
-#include "mbot_core/mapping/map_io.h"
+#include "mbot_core/common/map_io.h"
 
 namespace mbot::slam {
 namespace {
@@ -95,7 +95,7 @@ std::string encodeSlamSnapshot(const SlamSnapshot& s) {
   w.pose(s.map_to_odom);
   w.put(static_cast<uint8_t>(s.has_grid ? 1 : 0));
   if (s.has_grid) {
-    const mapping::LogOddsGridOptions& g = s.grid;
+    const common::LogOddsGridOptions& g = s.grid;
     w.put(static_cast<int32_t>(g.width_cells));
     w.put(static_cast<int32_t>(g.height_cells));
     w.put(g.resolution_m);
@@ -142,7 +142,7 @@ bool decodeSlamSnapshot(const std::string& bytes, SlamSnapshot* out, std::string
   s.has_grid = has_grid == 1;
   if (s.has_grid) {
     int32_t w = 0, h = 0;
-    mapping::LogOddsGridOptions& g = s.grid;
+    common::LogOddsGridOptions& g = s.grid;
     if (!r.get(&w) || !r.get(&h) || !r.get(&g.resolution_m) || !r.get(&g.origin_x_m) ||
         !r.get(&g.origin_y_m) || !r.get(&g.min_log_odds) || !r.get(&g.max_log_odds) ||
         !r.get(&g.occupied_threshold)) {
@@ -173,12 +173,12 @@ bool decodeSlamSnapshot(const std::string& bytes, SlamSnapshot* out, std::string
 }
 
 bool saveSlamSnapshot(const std::string& path, const SlamSnapshot& snapshot, std::string* error) {
-  return mapping::writeFileAtomically(path, encodeSlamSnapshot(snapshot), error);
+  return common::writeFileAtomically(path, encodeSlamSnapshot(snapshot), error);
 }
 
 bool loadSlamSnapshot(const std::string& path, SlamSnapshot* out, std::string* error) {
   std::string bytes;
-  if (!mapping::readFile(path, &bytes, error)) return false;
+  if (!common::readFile(path, &bytes, error)) return false;
   if (!decodeSlamSnapshot(bytes, out, error)) {
     if (error) *error = path + ": " + *error;
     return false;

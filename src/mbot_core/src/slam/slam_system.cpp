@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "mbot_core/common/random.h"
 #include "mbot_core/geometry/angles.h"
-#include "mbot_core/sim/random.h"
 
 namespace mbot::slam {
 namespace {
@@ -101,9 +101,9 @@ SlamSystem::SlamSystem(const SlamSystemOptions& options, uint64_t seed)
   const std::string error = options.validate();
   if (!error.empty()) throw std::invalid_argument(error);
   filter_ = std::make_unique<ParticleFilter>(options_.filter, seed_);
-  mapper_ = std::make_unique<mapping::Mapper>(options_.mapper);
+  mapper_ = std::make_unique<slam::Mapper>(options_.mapper);
   if (options_.mode != SlamMode::kLocalization) {
-    grid_ = std::make_unique<mapping::LogOddsGrid>(options_.grid);
+    grid_ = std::make_unique<common::LogOddsGrid>(options_.grid);
   }
   rebuildSensorModel();
   reset();
@@ -135,7 +135,7 @@ void SlamSystem::refreshSensorMap() {
   } else if (grid_ && scans_ > 0) {
     // Only the region the scans changed since the last refresh (the same table as a full
     // rebuild; a grown grid is rebuilt whole).
-    const mapping::CellBox changed = grid_->changedCells();
+    const common::CellBox changed = grid_->changedCells();
     if (options_.sensor_model == SensorModelType::kSimplified) {
       if (sensor_full_rebuild_) {
         simplified_->setMap(*grid_);
@@ -157,7 +157,7 @@ void SlamSystem::refreshSensorMap() {
   sensor_map_stale_ = false;
 }
 
-bool SlamSystem::setKnownMap(const mapping::OccupancyMap& map, std::string* error) {
+bool SlamSystem::setKnownMap(const common::OccupancyMap& map, std::string* error) {
   if (map.width <= 0 || map.height <= 0 ||
       map.cells.size() != static_cast<size_t>(map.width) * map.height ||
       !(map.resolution_m > 0.0)) {
@@ -189,7 +189,7 @@ bool SlamSystem::hasMap() const {
 }
 
 void SlamSystem::reset() {
-  if (grid_) grid_ = std::make_unique<mapping::LogOddsGrid>(options_.grid);
+  if (grid_) grid_ = std::make_unique<common::LogOddsGrid>(options_.grid);
   scans_ = 0;
   have_last_mapped_ = false;
   have_first_odom_ = false;
@@ -245,9 +245,9 @@ bool SlamSystem::relocalizeStep() {
   ParticleVector particles = filter_->particles();
   std::mt19937_64& rng = filter_->rng();
   for (Particle& p : particles) {
-    p.pose.x += sxy * sim::gaussian(rng);
-    p.pose.y += sxy * sim::gaussian(rng);
-    p.pose.theta = geometry::wrapAngle(p.pose.theta + sth * sim::gaussian(rng));
+    p.pose.x += sxy * common::gaussian(rng);
+    p.pose.y += sxy * common::gaussian(rng);
+    p.pose.theta = geometry::wrapAngle(p.pose.theta + sth * common::gaussian(rng));
   }
   filter_->setParticles(particles);  // also re-arms the forced (motion-free) update
   return true;
@@ -283,8 +283,8 @@ bool SlamSystem::restore(const SlamSnapshot& s, double std_xy_m, double std_thet
   const bool wants_grid = grid_ && !have_known_map_;
   if (wants_grid != s.has_grid) return fail("the state has no map being built");
   if (wants_grid) {
-    const mapping::LogOddsGridOptions& a = options_.grid;
-    const mapping::LogOddsGridOptions& b = s.grid;
+    const common::LogOddsGridOptions& a = options_.grid;
+    const common::LogOddsGridOptions& b = s.grid;
     const bool grows = options_.max_map_size_m > 0.0;
     const double max_m = options_.max_map_size_m + 1e-9;
     const bool same_cells = a.resolution_m == b.resolution_m && a.min_log_odds == b.min_log_odds &&
@@ -300,13 +300,13 @@ bool SlamSystem::restore(const SlamSnapshot& s, double std_xy_m, double std_thet
                   std::to_string(a.height_cells) + " at " + std::to_string(a.resolution_m) +
                   " m, max_map_size_m " + std::to_string(options_.max_map_size_m) + ")");
     }
-    mapping::LogOddsGridOptions geometry = options_.grid;  // a grown map keeps its extent
+    common::LogOddsGridOptions geometry = options_.grid;  // a grown map keeps its extent
     geometry.width_cells = b.width_cells;
     geometry.height_cells = b.height_cells;
     geometry.origin_x_m = b.origin_x_m;
     geometry.origin_y_m = b.origin_y_m;
     if (!geometry.validate().empty()) return fail("the saved grid: " + geometry.validate());
-    auto grid = std::make_unique<mapping::LogOddsGrid>(geometry);
+    auto grid = std::make_unique<common::LogOddsGrid>(geometry);
     std::string why;
     if (!grid->assign(s.log_odds, s.observed, &why)) return fail(why);
     grid_ = std::move(grid);
@@ -360,20 +360,20 @@ bool SlamSystem::setTunableOptions(const SlamSystemOptions& options, std::string
   if (filter_->numParticles() != options_.filter.num_particles) {
     filter_->setNumParticles(options_.filter.num_particles);
   }
-  mapper_ = std::make_unique<mapping::Mapper>(options_.mapper);
+  mapper_ = std::make_unique<slam::Mapper>(options_.mapper);
   rebuildSensorModel();
   return true;
 }
 
 const ParticleVector& SlamSystem::particles() const { return filter_->particles(); }
 
-mapping::OccupancyMap SlamSystem::map() const {
+common::OccupancyMap SlamSystem::map() const {
   if (have_known_map_) return known_map_;
   if (grid_) return grid_->toOccupancyMap();
-  return mapping::OccupancyMap{};
+  return common::OccupancyMap{};
 }
 
-SlamUpdate SlamSystem::update(const geometry::Pose2D& odom, const LaserRays& rays) {
+SlamUpdate SlamSystem::update(const geometry::Pose2D& odom, const common::LaserRays& rays) {
   SlamUpdate out;
   out.pose = pose_;
   if (!finitePose(odom)) return out;
@@ -441,8 +441,8 @@ SlamUpdate SlamSystem::update(const geometry::Pose2D& odom, const LaserRays& ray
   return out;
 }
 
-void SlamSystem::growForScan(const LaserRays& rays, SlamUpdate* out) {
-  mapping::CellBox box = mapper_->rayCells(pose_, rays, *grid_);
+void SlamSystem::growForScan(const common::LaserRays& rays, SlamUpdate* out) {
+  common::CellBox box = mapper_->rayCells(pose_, rays, *grid_);
   int col = 0, row = 0;
   grid_->worldToCell(pose_.x, pose_.y, &col, &row);
   box.add(col, row);
@@ -455,13 +455,13 @@ void SlamSystem::growForScan(const LaserRays& rays, SlamUpdate* out) {
     return;
   }
   const double res = grid_->resolutionM();
-  mapping::GridGrowthOptions growth;
+  common::GridGrowthOptions growth;
   growth.max_width_cells =
       std::max(grid_->width(), static_cast<int>(std::floor(options_.max_map_size_m / res + 1e-6)));
   growth.max_height_cells =
       std::max(grid_->height(), static_cast<int>(std::floor(options_.max_map_size_m / res + 1e-6)));
   growth.margin_cells = static_cast<int>(std::ceil(options_.map_grow_margin_m / res));
-  const mapping::GridGrowth g = grid_->growToInclude(box, growth);
+  const common::GridGrowth g = grid_->growToInclude(box, growth);
   out->map_limit_reached = g.limited;
   if (g.grew) {
     out->map_grew = true;
@@ -470,8 +470,8 @@ void SlamSystem::growForScan(const LaserRays& rays, SlamUpdate* out) {
   }
 }
 
-void SlamSystem::checkOnKnownMap(const LaserRays& rays, SlamUpdate* out) const {
-  const mapping::OccupancyMap& m = known_map_;
+void SlamSystem::checkOnKnownMap(const common::LaserRays& rays, SlamUpdate* out) const {
+  const common::OccupancyMap& m = known_map_;
   const double c0 = std::cos(m.origin_yaw_rad), s0 = std::sin(m.origin_yaw_rad);
   auto onMap = [&](double x, double y) {
     const double dx = x - m.origin_x_m, dy = y - m.origin_y_m;
@@ -481,7 +481,7 @@ void SlamSystem::checkOnKnownMap(const LaserRays& rays, SlamUpdate* out) const {
   };
   out->pose_off_map = !onMap(pose_.x, pose_.y);
   const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
-  for (const LaserRay& ray : rays.rays) {
+  for (const common::LaserRay& ray : rays.rays) {
     if (!ray.hit) continue;
     ++out->rays_checked;
     if (!onMap(pose_.x + c * ray.end_x - s * ray.end_y, pose_.y + s * ray.end_x + c * ray.end_y)) {

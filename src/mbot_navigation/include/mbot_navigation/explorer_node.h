@@ -27,7 +27,7 @@
 #include <memory>
 #include <string>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/navigation/exploration.h"
 #include "mbot_core/planning/obstacle_distance_grid.h"
 #include "mbot_ros_common/tf_guard.h"
@@ -82,7 +82,7 @@ class ExplorerNode {
   ros::Timer timer_;
 
   mbot::navigation::FrontierExplorer explorer_;
-  mbot::mapping::OccupancyMap map_;
+  mbot::common::OccupancyMap map_;
   mbot::planning::ObstacleDistanceGrid grid_;
   bool have_map_ = false;
 

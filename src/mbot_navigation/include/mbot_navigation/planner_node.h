@@ -37,7 +37,7 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/navigation/localization_health.h"
 #include "mbot_core/planning/astar_planner.h"
 #include "mbot_core/planning/obstacle_distance_grid.h"
@@ -116,7 +116,7 @@ class PlannerNode {
   ros::ServiceServer make_plan_srv_;
   ros::ServiceServer cancel_srv_;
 
-  mbot::mapping::OccupancyMap map_;  // the last map taken (for messages)
+  mbot::common::OccupancyMap map_;  // the last map taken (for messages)
   mbot::planning::ObstacleDistanceGrid grid_;
   mbot::planning::AStarPlanner planner_;
   bool have_map_ = false;

@@ -10,14 +10,14 @@
 
 #include <string>
 
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/occupancy_map.h"
 
 namespace mbot_navigation {
 
 // nav_msgs/OccupancyGrid -> OccupancyMap (origin yaw from the quaternion; the map must lie in
 // the plane). False with *error on an inconsistent message (size, resolution, origin, values).
-bool toOccupancyMap(const nav_msgs::OccupancyGrid& msg, mbot::mapping::OccupancyMap* map,
+bool toOccupancyMap(const nav_msgs::OccupancyGrid& msg, mbot::common::OccupancyMap* map,
                     std::string* error);
 
 double yawOf(const geometry_msgs::Quaternion& q);

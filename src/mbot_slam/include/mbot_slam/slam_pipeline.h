@@ -70,7 +70,7 @@ class SlamPipeline {
   size_t queued() const { return queue_.size(); }
   // The prepared rays (body frame at the reference time) of the scan last given to the SLAM:
   // during on_outcome, those of the processed scan it reports.
-  const mbot::slam::LaserRays& lastRays() const { return rays_; }
+  const mbot::common::LaserRays& lastRays() const { return rays_; }
 
   // Live parameter changes (dynamic_reconfigure); false with *error when invalid.
   bool setTunableOptions(const SlamNodeOptions& options, std::string* error);
@@ -88,7 +88,7 @@ class SlamPipeline {
   mbot::slam::SlamSystem slam_;
   mbot::slam::ScanPreparer preparer_;
   mbot::slam::OdomHistory history_;
-  mbot::slam::LaserRays rays_;
+  mbot::common::LaserRays rays_;
   std::deque<sensor_msgs::LaserScan> queue_;
   double last_admitted_stamp_s_ = 0.0;
   uint64_t dropped_from_queue_ = 0;

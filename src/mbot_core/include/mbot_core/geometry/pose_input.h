@@ -17,7 +17,7 @@
 #include <cstddef>
 #include <string>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 
 namespace mbot::geometry {
 
@@ -92,7 +92,7 @@ struct MapBoundsResult {
   bool ok = false;
   std::string reason;
 };
-MapBoundsResult checkInsideMap(double x_m, double y_m, const mapping::OccupancyMap& map,
+MapBoundsResult checkInsideMap(double x_m, double y_m, const common::OccupancyMap& map,
                                double margin_m);
 
 }  // namespace mbot::geometry

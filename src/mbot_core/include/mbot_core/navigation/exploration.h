@@ -53,8 +53,8 @@
 #include <string>
 #include <vector>
 
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/occupancy_map.h"
 #include "mbot_core/navigation/frontiers.h"
 
 namespace mbot::navigation {
@@ -131,7 +131,7 @@ class FrontierExplorer {
   // Call on every map update and periodically (e.g. 2 Hz). now_s = caller's clock (sim time).
   // `navigable` is passed to FrontierDetector (use the planner's clearance rule so that targets
   // are plannable); empty = FrontierOptions::default_clearance_m.
-  ExplorerStep update(const mapping::OccupancyMap& map, const geometry::Pose2D& robot,
+  ExplorerStep update(const common::OccupancyMap& map, const geometry::Pose2D& robot,
                       GoalFeedback feedback, double now_s, const PlanFunction& plan,
                       const NavigablePredicate& navigable = {});
 
@@ -163,26 +163,26 @@ class FrontierExplorer {
 
   bool isBlacklisted(double x_m, double y_m) const;
   // Not blacklisted and not where the robot already is.
-  bool usable(double x_m, double y_m, const mapping::OccupancyMap& map,
+  bool usable(double x_m, double y_m, const common::OccupancyMap& map,
               const geometry::Pose2D& robot) const;
   // Goal candidates in trial order (frontiers nearest centroid first, one candidate each).
-  std::vector<Candidate> candidates(const mapping::OccupancyMap& map, const geometry::Pose2D& robot,
+  std::vector<Candidate> candidates(const common::OccupancyMap& map, const geometry::Pose2D& robot,
                                     const NavigablePredicate& navigable,
                                     const FrontierResult& result) const;
   void addToBlacklist(const Goal& goal, const std::string& reason);
   // Whether the goal still lies near some frontier cell (see the header comment).
-  bool goalServesFrontier(const mapping::OccupancyMap& map, const FrontierResult& result) const;
+  bool goalServesFrontier(const common::OccupancyMap& map, const FrontierResult& result) const;
   // Tries the candidate frontiers; sets a goal and fills step on success. Returns true when a
   // goal was set or the round must be retried later, false when no candidate is left.
-  bool chooseFrontier(const mapping::OccupancyMap& map, const geometry::Pose2D& robot,
+  bool chooseFrontier(const common::OccupancyMap& map, const geometry::Pose2D& robot,
                       const NavigablePredicate& navigable, const FrontierResult& result,
                       double now_s, const PlanFunction& plan, ExplorerStep* step);
   // No frontier left: home (kReturningHome) or kDone; kFailed when home cannot be planned.
   void finishExploring(double now_s, const PlanFunction& plan, ExplorerStep* step);
-  void stepExploring(const mapping::OccupancyMap& map, const geometry::Pose2D& robot,
+  void stepExploring(const common::OccupancyMap& map, const geometry::Pose2D& robot,
                      GoalFeedback feedback, double now_s, const PlanFunction& plan,
                      const NavigablePredicate& navigable, ExplorerStep* step);
-  void stepReturningHome(const mapping::OccupancyMap& map, const geometry::Pose2D& robot,
+  void stepReturningHome(const common::OccupancyMap& map, const geometry::Pose2D& robot,
                          GoalFeedback feedback, double now_s, const PlanFunction& plan,
                          const NavigablePredicate& navigable, ExplorerStep* step);
   void fillGoal(ExplorerStep* step) const;

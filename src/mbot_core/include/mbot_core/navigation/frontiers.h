@@ -10,7 +10,7 @@
 // Only frontiers the BFS reaches are reported: a frontier behind a wall is not. Cells that are
 // neither free nor unknown (occupied, or >= occupied threshold) block the search.
 //
-// Grid conventions: mapping::OccupancyMap (row-major, row 0 at the bottom, origin = world pose of
+// Grid conventions: common::OccupancyMap (row-major, row 0 at the bottom, origin = world pose of
 // the outer corner of cell (0, 0), origin yaw honoured). World coordinates in the map frame,
 // metres.
 #pragma once
@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 
 namespace mbot::navigation {
 
@@ -35,8 +35,8 @@ struct WorldPoint {
 };
 
 // World position of a cell's centre, and the cell containing a world point (may be off the map).
-WorldPoint cellCenter(const mapping::OccupancyMap& map, GridCell cell);
-GridCell worldToCell(const mapping::OccupancyMap& map, double x_m, double y_m);
+WorldPoint cellCenter(const common::OccupancyMap& map, GridCell cell);
+GridCell worldToCell(const common::OccupancyMap& map, double x_m, double y_m);
 
 // Whether the robot may stand on (col, row), e.g. "obstacle distance >= robot radius" from the
 // planner's distance grid. Only asked for in-map cells the BFS reached (free cells).
@@ -96,7 +96,7 @@ class FrontierDetector {
   explicit FrontierDetector(const FrontierOptions& options);
 
   // `navigable` may be empty: then default_clearance_m is used.
-  FrontierResult find(const mapping::OccupancyMap& map, double robot_x_m, double robot_y_m,
+  FrontierResult find(const common::OccupancyMap& map, double robot_x_m, double robot_y_m,
                       const NavigablePredicate& navigable = {}) const;
 
   const FrontierOptions& options() const { return options_; }

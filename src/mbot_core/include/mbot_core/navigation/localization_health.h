@@ -24,8 +24,8 @@
 #include <optional>
 #include <string>
 
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/occupancy_map.h"
 
 namespace mbot::navigation {
 
@@ -56,7 +56,7 @@ class LocalizationHealth {
   explicit LocalizationHealth(const LocalizationHealthOptions& options);
 
   // The map whose bounds the pose must lie in (only its geometry is kept).
-  void setMap(const mapping::OccupancyMap& map);
+  void setMap(const common::OccupancyMap& map);
   // SLAM covariance, 6x6 row-major (geometry_msgs/PoseWithCovariance), [0], [7], [35] used.
   // Judged at the next pose update; it stays in force until the next one.
   void setCovariance(const double* covariance, std::size_t size);
@@ -77,7 +77,7 @@ class LocalizationHealth {
   std::string check(const geometry::Pose2D& pose, double stamp_s);
 
   const LocalizationHealthOptions options_;
-  std::optional<mapping::OccupancyMap> bounds_;
+  std::optional<common::OccupancyMap> bounds_;
   std::string covariance_error_;
   std::optional<geometry::Pose2D> last_pose_;
   double last_stamp_s_ = 0.0;

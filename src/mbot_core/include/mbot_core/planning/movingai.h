@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/planning/astar_planner.h"
 
 namespace mbot::planning {
@@ -40,9 +40,9 @@ struct MovingAiScenario {
 };
 
 // `source` names the text in error messages (a file path, or e.g. "<string>").
-bool parseMovingAiMap(const std::string& text, const std::string& source,
-                      mapping::OccupancyMap* out, std::string* error);
-bool loadMovingAiMap(const std::string& path, mapping::OccupancyMap* out, std::string* error);
+bool parseMovingAiMap(const std::string& text, const std::string& source, common::OccupancyMap* out,
+                      std::string* error);
+bool loadMovingAiMap(const std::string& path, common::OccupancyMap* out, std::string* error);
 
 bool parseMovingAiScenarios(const std::string& text, const std::string& source,
                             std::vector<MovingAiScenario>* out, std::string* error);
@@ -52,6 +52,6 @@ bool loadMovingAiScenarios(const std::string& path, std::vector<MovingAiScenario
 // Empty when every scenario was made for a map of `map`'s size, else a message naming the
 // first one that was not (its index in `scenarios`, 0-based).
 std::string checkScenariosFitMap(const std::vector<MovingAiScenario>& scenarios,
-                                 const mapping::OccupancyMap& map);
+                                 const common::OccupancyMap& map);
 
 }  // namespace mbot::planning

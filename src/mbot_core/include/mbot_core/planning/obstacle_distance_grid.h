@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 
 namespace mbot::planning {
 
@@ -36,10 +36,10 @@ class ObstacleDistanceGrid {
   // Builds the grid from `map` (O(cells)). Throws std::invalid_argument for a malformed map
   // (negative size, cells.size() != width * height, non-finite or non-positive resolution,
   // non-finite origin); the grid is left unchanged then.
-  ObstacleDistanceGrid(const mapping::OccupancyMap& map, const ObstacleDistanceOptions& options);
+  ObstacleDistanceGrid(const common::OccupancyMap& map, const ObstacleDistanceOptions& options);
 
   // Rebuilds from `map` (same contract as the constructor). Reuses the buffers.
-  void setMap(const mapping::OccupancyMap& map);
+  void setMap(const common::OccupancyMap& map);
 
   const ObstacleDistanceOptions& options() const { return options_; }
   int width() const { return width_; }

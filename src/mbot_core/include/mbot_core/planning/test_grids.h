@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/planning/astar_planner.h"
 #include "mbot_core/planning/obstacle_distance_grid.h"
 
@@ -38,7 +38,7 @@ struct TestGridQuery {
 
 struct TestGrid {
   std::string name;
-  mapping::OccupancyMap map;
+  common::OccupancyMap map;
   std::vector<TestGridQuery> queries;
 };
 
@@ -56,7 +56,7 @@ std::vector<TestGrid> makeTestGrids();
 //   - `waypoints` is non-empty, its first and last points lie in `start` and `goal`, and every
 //     cell whose closed square the segment between consecutive waypoints touches is safe.
 // Empty when all hold, else a message naming the first violation (cell, segment index).
-std::string checkPlannedPath(const mapping::OccupancyMap& map,
+std::string checkPlannedPath(const common::OccupancyMap& map,
                              const ObstacleDistanceOptions& obstacle_options,
                              double min_clearance_m, const Cell& start, const Cell& goal,
                              const std::vector<Cell>& cells,

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/occupancy_map.h"
 
 namespace mbot::sim {
 
@@ -20,13 +20,13 @@ class World {
   static constexpr int kSolidMinValue = 50;
 
   // Empty when `map` can build a world, else what is wrong with it (size, resolution, origin).
-  static std::string validateMap(const mapping::OccupancyMap& map);
+  static std::string validateMap(const common::OccupancyMap& map);
 
   // Throws std::invalid_argument with validateMap()'s message for an inconsistent map
   // (a programmer error: loadMap() only returns consistent maps).
-  explicit World(mapping::OccupancyMap map);
+  explicit World(common::OccupancyMap map);
 
-  const mapping::OccupancyMap& map() const { return map_; }
+  const common::OccupancyMap& map() const { return map_; }
 
   // The cell holding world point (x, y) (cells are half-open: [col, col+1) x [row, row+1)).
   // Returns false when the point is outside the grid (col/row are still set).
@@ -57,7 +57,7 @@ class World {
   // World point -> continuous grid coordinates in cells.
   void toGrid(double x, double y, double* u, double* v) const;
 
-  mapping::OccupancyMap map_;
+  common::OccupancyMap map_;
   std::vector<uint8_t> solid_;
   double cos_yaw_;
   double sin_yaw_;

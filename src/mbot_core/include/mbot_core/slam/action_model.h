@@ -80,7 +80,7 @@ class ActionModel {
   const geometry::Pose2D& lastAppliedOdometry() const { return last_applied_; }
 
   // A sample of the particle's pose after increment() (Eq. 8). Deterministic given `rng`:
-  // draws exactly three sim::gaussian() values.
+  // draws exactly three common::gaussian() values.
   geometry::Pose2D sample(const geometry::Pose2D& particle, std::mt19937_64& rng) const;
   // The same for an explicit increment.
   geometry::Pose2D sample(const geometry::Pose2D& particle, const MotionIncrement& inc,

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "mbot_core/common/laser_rays.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/slam/laser_rays.h"
 #include "mbot_core/slam/particle.h"
 
 namespace mbot::slam {
@@ -40,7 +40,8 @@ struct PreparedScan {
 };
 
 // Selects rays per `options` (which must be valid): hit rays with finite end points only.
-void prepareScan(const LaserRays& rays, const RaySelectionOptions& options, PreparedScan* scan);
+void prepareScan(const common::LaserRays& rays, const RaySelectionOptions& options,
+                 PreparedScan* scan);
 
 // The grid geometry and per-cell table. Row-major, cells[row * width + col], row 0 at the
 // origin; the origin pose (x, y, yaw) is the world pose of the outer corner of cell (0, 0).
@@ -106,12 +107,5 @@ class LikelihoodField {
   RaySelectionOptions rays_;
   std::vector<float> table_;  // (width + 2) x (height + 2): a border of off-map cells
 };
-
-// Exact squared Euclidean distance transform (Felzenszwalb-Huttenlocher, separable, O(cells)):
-// for every cell of a width x height row-major grid, the squared distance in cells between its
-// centre and the nearest cell with occupied[i] != 0, capped at cap_cells^2 (also when the grid
-// has no occupied cell). Results are exact integers stored as float.
-std::vector<float> squaredDistanceTransform(const std::vector<unsigned char>& occupied, int width,
-                                            int height, int cap_cells);
 
 }  // namespace mbot::slam

@@ -42,11 +42,11 @@
 #include <utility>
 #include <vector>
 
+#include "mbot_core/common/laser_rays.h"
+#include "mbot_core/common/log_odds_grid.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/log_odds_grid.h"
-#include "mbot_core/mapping/occupancy_map.h"
 #include "mbot_core/slam/action_model.h"
-#include "mbot_core/slam/laser_rays.h"
 #include "mbot_core/slam/likelihood_field.h"
 #include "mbot_core/slam/particle.h"
 #include "mbot_core/slam/sensor_model.h"
@@ -134,8 +134,8 @@ class ParticleFilter {
   // (not unknown, not occupied; as sim::World) of a known map, or the observed cells at or
   // below the occupied threshold of a log-odds grid (SLAM). Poses are uniform within a cell,
   // headings uniform. Returns the number of free cells.
-  size_t setFreeSpace(const mapping::OccupancyMap& map);
-  size_t setFreeSpace(const mapping::LogOddsGrid& grid);
+  size_t setFreeSpace(const common::OccupancyMap& map);
+  size_t setFreeSpace(const common::LogOddsGrid& grid);
   size_t freeCellCount() const { return free_cells_.size(); }
 
   // Gaussian cloud around `mean` (std devs in m, m, rad; >= 0), uniform weights.
@@ -150,7 +150,7 @@ class ParticleFilter {
   void setNumParticles(int n);
 
   // One filter step (see the file comment). `model` must have a map.
-  UpdateResult update(const geometry::Pose2D& odom, const LaserRays& rays,
+  UpdateResult update(const geometry::Pose2D& odom, const common::LaserRays& rays,
                       const LikelihoodField& model);
 
   const ParticleVector& particles() const { return particles_; }
@@ -171,7 +171,7 @@ class ParticleFilter {
   void normalizeOrReset();
   void resample(double random_probability, const LikelihoodField& model, UpdateResult* result);
   void onInitialized();
-  void buildFitModels(const mapping::OccupancyMap& map);
+  void buildFitModels(const common::OccupancyMap& map);
   bool searchEnabled() const;
   double fitOf(const geometry::Pose2D& pose) const;
   geometry::Pose2D refine(const geometry::Pose2D& start, double* fit) const;
@@ -195,7 +195,7 @@ class ParticleFilter {
   // the free-space map in setFreeSpace(); fit_scan_ / search_scan_ are the current scan for them.
   std::unique_ptr<GaussianLikelihoodField> fit_model_;
   std::unique_ptr<GaussianLikelihoodField> search_model_;
-  mapping::OccupancyMap fit_map_;
+  common::OccupancyMap fit_map_;
   PreparedScan fit_scan_;
   PreparedScan search_scan_;
   std::vector<std::pair<double, geometry::Pose2D>> search_scored_;

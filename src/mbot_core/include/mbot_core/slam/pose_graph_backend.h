@@ -45,10 +45,10 @@
 #include <string>
 #include <vector>
 
+#include "mbot_core/common/laser_rays.h"
+#include "mbot_core/common/log_odds_grid.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/log_odds_grid.h"
-#include "mbot_core/mapping/mapper.h"
-#include "mbot_core/slam/laser_rays.h"
+#include "mbot_core/slam/mapper.h"
 #include "mbot_core/slam/pose_graph.h"
 #include "mbot_core/slam/scan_matcher.h"
 
@@ -125,7 +125,7 @@ struct Keyframe {
   double travel_m = 0.0;           // front-end path length from the first keyframe
   bool has_odom = false;
   geometry::Pose2D odom;       // odometry at stamp_s (when given)
-  LaserRays rays;              // as given (body frame), for the map
+  common::LaserRays rays;      // as given (body frame), for the map
   std::vector<Point2> points;  // thinned hit points (body frame), for matching
 };
 
@@ -170,8 +170,8 @@ class PoseGraphBackend {
   // the last corrected pose).
   // `odom` (optional) is the odometry pose at stamp_s: its motion is a second guess for the
   // local match (a particle filter can jump where the odometry does not).
-  BackendStep addScan(double stamp_s, const geometry::Pose2D& frontend_pose, const LaserRays& rays,
-                      const geometry::Pose2D* odom = nullptr);
+  BackendStep addScan(double stamp_s, const geometry::Pose2D& frontend_pose,
+                      const common::LaserRays& rays, const geometry::Pose2D* odom = nullptr);
   // Runs the pending optimisation (if closures are waiting) and the consistency check.
   void finish();
 
@@ -191,13 +191,13 @@ class PoseGraphBackend {
   // A new grid with every keyframe's rays integrated at its optimised pose. With `growth`, the
   // grid first grows (LogOddsGrid::growToInclude, within growth's maximum size) to hold every
   // keyframe's rays; without, rays beyond it are clipped.
-  std::unique_ptr<mapping::LogOddsGrid> rebuildMap(
-      const mapping::LogOddsGridOptions& grid, const mapping::MapperOptions& mapper,
-      const mapping::GridGrowthOptions* growth = nullptr) const;
+  std::unique_ptr<common::LogOddsGrid> rebuildMap(
+      const common::LogOddsGridOptions& grid, const slam::MapperOptions& mapper,
+      const common::GridGrowthOptions* growth = nullptr) const;
 
  private:
-  void addKeyframe(double stamp_s, const geometry::Pose2D& frontend_pose, const LaserRays& rays,
-                   const geometry::Pose2D* odom);
+  void addKeyframe(double stamp_s, const geometry::Pose2D& frontend_pose,
+                   const common::LaserRays& rays, const geometry::Pose2D* odom);
   int tryLoopClosures(int k);
   enum class MatchOutcome { kRejected, kAdded, kAgreeing };
   MatchOutcome matchCandidate(int j, int k, double window_xy, double window_theta);

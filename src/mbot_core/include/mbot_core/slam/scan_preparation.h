@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "mbot_core/common/laser_rays.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/slam/laser_rays.h"
 #include "mbot_core/slam/odom_history.h"
 
 namespace mbot::slam {
@@ -112,7 +112,7 @@ class ScanPreparer {
   // kScanRejected. Never throws; `out` must not be null.
   ScanPreparationStats prepare(const LaserScan& scan, const geometry::Pose2D& laser_in_body,
                                double reference_time_s, const OdomHistory* odom,
-                               LaserRays* out) const;
+                               common::LaserRays* out) const;
 
  private:
   const ScanPreparationOptions options_;
@@ -122,6 +122,6 @@ class ScanPreparer {
 // std::invalid_argument like the constructor). Prefer a long-lived ScanPreparer in a node.
 ScanPreparationStats prepareScan(const LaserScan& scan, const geometry::Pose2D& laser_in_body,
                                  double reference_time_s, const OdomHistory* odom,
-                                 const ScanPreparationOptions& options, LaserRays* out);
+                                 const ScanPreparationOptions& options, common::LaserRays* out);
 
 }  // namespace mbot::slam

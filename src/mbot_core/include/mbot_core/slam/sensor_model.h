@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/log_odds_grid.h"
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/log_odds_grid.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/slam/likelihood_field.h"
 
 namespace mbot::slam {
@@ -41,14 +41,14 @@ class SimplifiedLikelihoodField : public LikelihoodField {
   const SimplifiedLikelihoodFieldOptions& options() const { return options_; }
 
   // Rebuilds the whole table from the grid (one pass, O(cells)).
-  void setMap(const mapping::LogOddsGrid& grid);
+  void setMap(const common::LogOddsGrid& grid);
   // After the grid's cells in `changed` (e.g. grid.changedCells()) changed: refreshes only the
   // table entries they affect (changed dilated by one cell), with the same result as
   // setMap(grid). A full setMap(grid) when the table was not built from a grid of this
   // geometry (first map, a known map, a grown grid).
-  void updateMap(const mapping::LogOddsGrid& grid, const mapping::CellBox& changed);
+  void updateMap(const common::LogOddsGrid& grid, const common::CellBox& changed);
   // A known map: cells with value >= 50 have log odds known_map_occupied_log_odds, others 0.
-  void setMap(const mapping::OccupancyMap& map);
+  void setMap(const common::OccupancyMap& map);
 
   // The seed's raw score q of Algorithm 2 (sum of q_ray), i.e. logLikelihood * temperature.
   double score(const PreparedScan& scan, const geometry::Pose2D& pose) const {
@@ -60,7 +60,7 @@ class SimplifiedLikelihoodField : public LikelihoodField {
   void buildTable(int width, int height, double resolution_m, const geometry::Pose2D& origin,
                   const LogOddsAt& log_odds_at);
   template <typename LogOddsAt>
-  void fillTable(const mapping::CellBox& cells, const LogOddsAt& log_odds_at);
+  void fillTable(const common::CellBox& cells, const LogOddsAt& log_odds_at);
 
   const SimplifiedLikelihoodFieldOptions options_;
   bool from_grid_ = false;  // the table was built from a LogOddsGrid (not a known map)
@@ -99,14 +99,14 @@ class GaussianLikelihoodField : public LikelihoodField {
   const GaussianLikelihoodFieldOptions& options() const { return options_; }
 
   // Occupied: value >= occupied_min_value (unknown -1 is not). Any origin yaw.
-  void setMap(const mapping::OccupancyMap& map);
+  void setMap(const common::OccupancyMap& map);
   // Occupied: observed cells with log odds > the grid's occupied_threshold (as toOccupancyMap).
-  void setMap(const mapping::LogOddsGrid& grid);
+  void setMap(const common::LogOddsGrid& grid);
   // After the grid's cells in `changed` changed: recomputes the distance transform and table
   // only where they can matter (changed dilated by the distance cap, from a window dilated by
   // twice the cap), exactly equal to setMap(grid). A full setMap(grid) when the table was not
   // built from a grid of this geometry. Cost O(window) instead of O(cells).
-  void updateMap(const mapping::LogOddsGrid& grid, const mapping::CellBox& changed);
+  void updateMap(const common::LogOddsGrid& grid, const common::CellBox& changed);
 
   // Distance (m, capped at max_dist_m) from cell (col, row) to the nearest occupied cell, from
   // the last setMap(); max_dist_m outside the map.

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "mbot_core/common/log_odds_grid.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/log_odds_grid.h"
 
 namespace mbot::slam {
 
@@ -20,7 +20,7 @@ struct SlamSnapshot {
   geometry::Pose2D pose;         // base in map
   geometry::Pose2D map_to_odom;  // the correction SLAM published
   bool has_grid = false;         // kSlam / kMapping: the grid below is the map
-  mapping::LogOddsGridOptions grid;
+  common::LogOddsGridOptions grid;
   std::vector<float> log_odds;    // row-major, grid.width_cells * grid.height_cells
   std::vector<uint8_t> observed;  // 0/1 per cell
 };

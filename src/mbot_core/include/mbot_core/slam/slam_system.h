@@ -19,11 +19,11 @@
 #include <memory>
 #include <string>
 
+#include "mbot_core/common/laser_rays.h"
+#include "mbot_core/common/log_odds_grid.h"
+#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/log_odds_grid.h"
-#include "mbot_core/mapping/mapper.h"
-#include "mbot_core/mapping/occupancy_map.h"
-#include "mbot_core/slam/laser_rays.h"
+#include "mbot_core/slam/mapper.h"
 #include "mbot_core/slam/particle_filter.h"
 #include "mbot_core/slam/sensor_model.h"
 #include "mbot_core/slam/slam_state.h"
@@ -42,7 +42,7 @@ std::string sensorModelTypeName(SensorModelType type);
 struct SlamSystemOptions {
   SlamMode mode = SlamMode::kSlam;
   // The grid being built (kSlam, kMapping): its initial size and placement.
-  mapping::LogOddsGridOptions grid;
+  common::LogOddsGridOptions grid;
   // kSlam / kMapping: the grid grows (by whole cells, existing cells keep their world
   // position) when a scan's rays or the robot reach beyond it, up to max_map_size_m along each
   // axis, adding at least max(map_grow_margin_m, a quarter of its size) on the side that needs
@@ -51,7 +51,7 @@ struct SlamSystemOptions {
   // SlamUpdate::map_limit_reached (its rays are clipped).
   double max_map_size_m = 0.0;
   double map_grow_margin_m = 2.0;
-  mapping::MapperOptions mapper;
+  slam::MapperOptions mapper;
   ParticleFilterOptions filter;
   SensorModelType sensor_model = SensorModelType::kSimplified;
   SimplifiedLikelihoodFieldOptions simplified;
@@ -77,7 +77,7 @@ struct SlamUpdate {
   bool mapped = false;     // the scan was integrated into the map
   geometry::Pose2D pose;   // the estimate after this scan (map frame)
   UpdateResult filter;     // the MCL step's details (when localized)
-  mapping::ScanIntegrationStats mapping;
+  slam::ScanIntegrationStats mapping;
   // kSlam / kMapping: the grid grew for this scan (its size and origin changed).
   bool map_grew = false;
   // kSlam / kMapping: the scan or the robot reached beyond the largest grid allowed
@@ -102,12 +102,12 @@ class SlamSystem {
   // kLocalization's map. Returns false with *error when the map is unusable (empty, no free
   // cell); the system keeps its previous map. Initializes the particles (initial_pose or
   // global_localization).
-  bool setKnownMap(const mapping::OccupancyMap& map, std::string* error);
+  bool setKnownMap(const common::OccupancyMap& map, std::string* error);
   bool hasMap() const;
 
   // One scan with the odometry pose at its reference time. Rays with no finite geometry must
   // already be filtered (prepareScan does). A non-finite odometry pose skips the scan.
-  SlamUpdate update(const geometry::Pose2D& odom, const LaserRays& rays);
+  SlamUpdate update(const geometry::Pose2D& odom, const common::LaserRays& rays);
 
   // rviz "2D Pose Estimate": a new Gaussian cloud (kSlam / kLocalization); in kMapping the pose
   // jumps there. The odometry reference is kept, so the next scan moves the cloud by the motion
@@ -155,17 +155,17 @@ class SlamSystem {
   int scansProcessed() const { return scans_; }
 
   // The current map: the known map (kLocalization) or the grid built so far.
-  mapping::OccupancyMap map() const;
-  const mapping::LogOddsGrid* grid() const { return grid_.get(); }
+  common::OccupancyMap map() const;
+  const common::LogOddsGrid* grid() const { return grid_.get(); }
   // Bumped every time the map changes (for throttled publishing).
   uint64_t mapVersion() const { return map_version_; }
 
  private:
   void rebuildSensorModel();
   // kSlam / kMapping: grows the grid for a scan to be mapped at pose_ (see max_map_size_m).
-  void growForScan(const LaserRays& rays, SlamUpdate* out);
+  void growForScan(const common::LaserRays& rays, SlamUpdate* out);
   // kLocalization: fills out's off-map fields from the estimate and the scan.
-  void checkOnKnownMap(const LaserRays& rays, SlamUpdate* out) const;
+  void checkOnKnownMap(const common::LaserRays& rays, SlamUpdate* out) const;
   const LikelihoodField& sensorModel() const;
   void refreshSensorMap();
   void startRelocalizing(int scans, double std_xy_m, double std_theta_rad);
@@ -175,11 +175,11 @@ class SlamSystem {
   SlamSystemOptions options_;
   uint64_t seed_;
   std::unique_ptr<ParticleFilter> filter_;
-  std::unique_ptr<mapping::Mapper> mapper_;
-  std::unique_ptr<mapping::LogOddsGrid> grid_;
+  std::unique_ptr<slam::Mapper> mapper_;
+  std::unique_ptr<common::LogOddsGrid> grid_;
   std::unique_ptr<SimplifiedLikelihoodField> simplified_;
   std::unique_ptr<GaussianLikelihoodField> gaussian_;
-  mapping::OccupancyMap known_map_;
+  common::OccupancyMap known_map_;
   bool have_known_map_ = false;
   bool sensor_map_stale_ = true;
   // The next refresh rebuilds the whole table (the grid was replaced, not just updated).

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/map_io.h"
+#include "mbot_core/common/map_io.h"
 
-namespace mbot::mapping {
+namespace mbot::common {
 
 struct MapSaverArgs {
   std::string basename = "map";
@@ -42,4 +42,4 @@ const char* mapSaverUsage();
 // BASENAME.yaml, the file saveMap is given (it writes BASENAME.pgm beside it).
 std::string mapSaverYamlPath(const MapSaverArgs& args);
 
-}  // namespace mbot::mapping
+}  // namespace mbot::common

@@ -1,10 +1,10 @@
-#include "mbot_core/navigation/goal_tolerance.h"
+#include "mbot_core/planning/goal_tolerance.h"
 
 #include <algorithm>
 #include <cmath>
 #include <tuple>
 
-namespace mbot::navigation {
+namespace mbot::planning {
 
 std::vector<planning::WorldPoint> goalCandidates(const planning::ObstacleDistanceGrid& grid,
                                                  const planning::WorldPoint& goal,
@@ -47,4 +47,4 @@ std::vector<planning::WorldPoint> goalCandidates(const planning::ObstacleDistanc
   return out;
 }
 
-}  // namespace mbot::navigation
+}  // namespace mbot::planning

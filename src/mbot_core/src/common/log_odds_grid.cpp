@@ -1,10 +1,10 @@
-#include "mbot_core/mapping/log_odds_grid.h"
+#include "mbot_core/common/log_odds_grid.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace mbot::mapping {
+namespace mbot::common {
 namespace {
 
 // Cell indices are saturated here so that int conversion is defined and line lengths between
@@ -226,4 +226,4 @@ OccupancyMap LogOddsGrid::toOccupancyMap() const {
   return map;
 }
 
-}  // namespace mbot::mapping
+}  // namespace mbot::common

@@ -9,7 +9,7 @@
 
 #include <vector>
 
-namespace mbot::slam {
+namespace mbot::common {
 
 struct LaserRay {
   // Where the ray starts (the laser's position when it fired), body frame at reference time (m).
@@ -28,4 +28,4 @@ struct LaserRays {
   int rays_skipped = 0;  // NaN / -inf / below minimum range / non-finite geometry
 };
 
-}  // namespace mbot::slam
+}  // namespace mbot::common

@@ -4,7 +4,7 @@
 #include <utility>
 #include <vector>
 
-namespace mbot::mapping {
+namespace mbot::common {
 
 // Replaces the contents of *cells with every cell (x, y) of the 8-connected Bresenham line from
 // (x0, y0) to (x1, y1), both ends included, in order from the start: max(|dx|, |dy|) + 1 cells.
@@ -14,4 +14,4 @@ namespace mbot::mapping {
 // line is longer than any before. `cells` must not be null.
 void bresenhamLine(int x0, int y0, int x1, int y1, std::vector<std::pair<int, int>>* cells);
 
-}  // namespace mbot::mapping
+}  // namespace mbot::common

@@ -1,4 +1,4 @@
-#include "mbot_core/mapping/map_io.h"
+#include "mbot_core/common/map_io.h"
 
 #include <dirent.h>
 #include <fcntl.h>
@@ -18,7 +18,7 @@
 #include <sstream>
 #include <vector>
 
-namespace mbot::mapping {
+namespace mbot::common {
 namespace {
 
 enum class Mode { kTrinary, kScale, kRaw };
@@ -541,4 +541,4 @@ bool saveMap(const std::string& yaml_path, const OccupancyMap& map, const MapSav
   return writeFileAtomically(yaml_path, yaml, error);
 }
 
-}  // namespace mbot::mapping
+}  // namespace mbot::common

@@ -1,9 +1,9 @@
-#include "mbot_core/mapping/bresenham.h"
+#include "mbot_core/common/bresenham.h"
 
 #include <cstdint>
 #include <cstdlib>
 
-namespace mbot::mapping {
+namespace mbot::common {
 
 void bresenhamLine(int x0, int y0, int x1, int y1, std::vector<std::pair<int, int>>* cells) {
   cells->clear();
@@ -34,4 +34,4 @@ void bresenhamLine(int x0, int y0, int x1, int y1, std::vector<std::pair<int, in
   }
 }
 
-}  // namespace mbot::mapping
+}  // namespace mbot::common

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <random>
 
-namespace mbot::sim {
+namespace mbot::common {
 
 // Uniform in [0, 1), 53 random bits.
 double uniform01(std::mt19937_64& rng);
@@ -19,4 +19,4 @@ double gaussian(std::mt19937_64& rng);
 // wheel slip sequence unchanged.
 uint64_t deriveSeed(uint64_t seed, uint64_t stream);
 
-}  // namespace mbot::sim
+}  // namespace mbot::common

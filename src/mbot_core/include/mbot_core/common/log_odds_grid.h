@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 
-namespace mbot::mapping {
+namespace mbot::common {
 
 struct LogOddsGridOptions {
   int width_cells = 200;
@@ -136,4 +136,4 @@ class LogOddsGrid {
   std::vector<uint8_t> observed_;  // 0/1 per cell; a separate array because 0 log odds is valid
 };
 
-}  // namespace mbot::mapping
+}  // namespace mbot::common

@@ -1,12 +1,12 @@
-#include "mbot_core/mapping/mapper.h"
+#include "mbot_core/slam/mapper.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "mbot_core/mapping/bresenham.h"
+#include "mbot_core/common/bresenham.h"
 
-namespace mbot::mapping {
+namespace mbot::slam {
 
 std::string MapperOptions::validate(const std::string& prefix) const {
   if (!std::isfinite(l_occ) || l_occ <= 0.0f) return prefix + "l_occ must be finite and > 0";
@@ -34,7 +34,7 @@ Mapper::Mapper(const MapperOptions& options) : options_(options) {
 ScanIntegrationStats Mapper::integrateScan(const geometry::Pose2D& laser_pose_in_map,
                                            const std::vector<float>& ranges, double angle_min,
                                            double angle_increment, double range_min,
-                                           double range_max, LogOddsGrid* grid) {
+                                           double range_max, common::LogOddsGrid* grid) {
   ScanIntegrationStats stats;
   const bool scan_ok =
       grid != nullptr && std::isfinite(laser_pose_in_map.x) && std::isfinite(laser_pose_in_map.y) &&
@@ -81,7 +81,8 @@ ScanIntegrationStats Mapper::integrateScan(const geometry::Pose2D& laser_pose_in
 }
 
 ScanIntegrationStats Mapper::integrateRays(const geometry::Pose2D& body_pose_in_map,
-                                           const slam::LaserRays& rays, LogOddsGrid* grid) {
+                                           const common::LaserRays& rays,
+                                           common::LogOddsGrid* grid) {
   ScanIntegrationStats stats;
   const bool pose_ok = std::isfinite(body_pose_in_map.x) && std::isfinite(body_pose_in_map.y) &&
                        std::isfinite(body_pose_in_map.theta);
@@ -94,7 +95,7 @@ ScanIntegrationStats Mapper::integrateRays(const geometry::Pose2D& body_pose_in_
   const double s = std::sin(body_pose_in_map.theta);
   const double px = body_pose_in_map.x;
   const double py = body_pose_in_map.y;
-  for (const slam::LaserRay& ray : rays.rays) {
+  for (const common::LaserRay& ray : rays.rays) {
     double ox = 0.0, oy = 0.0, ex = 0.0, ey = 0.0;
     bool hit = false;
     if (!raySegment(c, s, px, py, ray, &ox, &oy, &ex, &ey, &hit)) {
@@ -114,7 +115,7 @@ ScanIntegrationStats Mapper::integrateRays(const geometry::Pose2D& body_pose_in_
   return stats;
 }
 
-bool Mapper::raySegment(double c, double s, double px, double py, const slam::LaserRay& ray,
+bool Mapper::raySegment(double c, double s, double px, double py, const common::LaserRay& ray,
                         double* ox, double* oy, double* ex, double* ey, bool* hit) const {
   if (!std::isfinite(ray.origin_x) || !std::isfinite(ray.origin_y) || !std::isfinite(ray.end_x) ||
       !std::isfinite(ray.end_y)) {
@@ -137,16 +138,17 @@ bool Mapper::raySegment(double c, double s, double px, double py, const slam::La
   return true;
 }
 
-CellBox Mapper::rayCells(const geometry::Pose2D& body_pose_in_map, const slam::LaserRays& rays,
-                         const LogOddsGrid& grid) const {
-  CellBox box;
+common::CellBox Mapper::rayCells(const geometry::Pose2D& body_pose_in_map,
+                                 const common::LaserRays& rays,
+                                 const common::LogOddsGrid& grid) const {
+  common::CellBox box;
   if (!std::isfinite(body_pose_in_map.x) || !std::isfinite(body_pose_in_map.y) ||
       !std::isfinite(body_pose_in_map.theta)) {
     return box;
   }
   const double c = std::cos(body_pose_in_map.theta);
   const double s = std::sin(body_pose_in_map.theta);
-  for (const slam::LaserRay& ray : rays.rays) {
+  for (const common::LaserRay& ray : rays.rays) {
     double ox = 0.0, oy = 0.0, ex = 0.0, ey = 0.0;
     bool hit = false;
     if (!raySegment(c, s, body_pose_in_map.x, body_pose_in_map.y, ray, &ox, &oy, &ex, &ey, &hit)) {
@@ -162,8 +164,8 @@ CellBox Mapper::rayCells(const geometry::Pose2D& body_pose_in_map, const slam::L
 }
 
 void Mapper::traceRay(int origin_col, int origin_row, int end_col, int end_row, bool hit,
-                      LogOddsGrid* grid) {
-  bresenhamLine(origin_col, origin_row, end_col, end_row, &ray_cells_);
+                      common::LogOddsGrid* grid) {
+  common::bresenhamLine(origin_col, origin_row, end_col, end_row, &ray_cells_);
   // update() ignores out-of-grid cells, which clips the ray. The line is at most
   // max_range_m / resolution cells long, so walking its off-grid part is cheap.
   const size_t n_free = hit ? ray_cells_.size() - 1 : ray_cells_.size();
@@ -180,4 +182,4 @@ void Mapper::traceRay(int origin_col, int origin_row, int end_col, int end_row, 
   if (hit) grid->update(end_col, end_row, options_.l_occ);
 }
 
-}  // namespace mbot::mapping
+}  // namespace mbot::slam

@@ -30,9 +30,9 @@
 
 #include <string>
 
-#include "mbot_core/mapping/occupancy_map.h"
+#include "mbot_core/common/occupancy_map.h"
 
-namespace mbot::mapping {
+namespace mbot::common {
 
 bool loadMap(const std::string& yaml_path, OccupancyMap* out, std::string* error);
 
@@ -68,4 +68,4 @@ bool writeFileAtomically(const std::string& path, const std::string& data, std::
 // at least min_age_s ago. Returns how many were removed.
 int removeStaleTemporaries(const std::string& path, double min_age_s);
 
-}  // namespace mbot::mapping
+}  // namespace mbot::common

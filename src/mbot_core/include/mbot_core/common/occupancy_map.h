@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace mbot::mapping {
+namespace mbot::common {
 
 // Cell values, as nav_msgs/OccupancyGrid has them. Values 1..99 (from a "scale" map or a
 // probabilistic mapper) are occupancy probabilities in percent.
@@ -33,4 +33,4 @@ struct OccupancyMap {
   }
 };
 
-}  // namespace mbot::mapping
+}  // namespace mbot::common

@@ -6,11 +6,11 @@
 #include <utility>
 #include <vector>
 
+#include "mbot_core/common/laser_rays.h"
+#include "mbot_core/common/log_odds_grid.h"
 #include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/mapping/log_odds_grid.h"
-#include "mbot_core/slam/laser_rays.h"
 
-namespace mbot::mapping {
+namespace mbot::slam {
 
 struct MapperOptions {
   float l_occ = 3.5f;    // log odds added to the cell a hit ray ends in; > 0
@@ -68,7 +68,7 @@ class Mapper {
   ScanIntegrationStats integrateScan(const geometry::Pose2D& laser_pose_in_map,
                                      const std::vector<float>& ranges, double angle_min,
                                      double angle_increment, double range_min, double range_max,
-                                     LogOddsGrid* grid);
+                                     common::LogOddsGrid* grid);
 
   // Integrates a prepared scan (slam::ScanPreparer, whose options carry the same min/max range
   // rules; give both the same values). Every ray is transformed from the body frame at
@@ -82,25 +82,25 @@ class Mapper {
   // rays.rays_skipped plus skipped rays (too short, non-finite coordinates); a non-finite pose
   // or a null grid rejects the whole scan (every ray, and rays.rays_skipped, counted).
   ScanIntegrationStats integrateRays(const geometry::Pose2D& body_pose_in_map,
-                                     const slam::LaserRays& rays, LogOddsGrid* grid);
+                                     const common::LaserRays& rays, common::LogOddsGrid* grid);
 
   // The box of every cell of `grid` (in or out of it) that integrateRays would trace for the
   // same pose and rays: a grid grown to contain it maps the whole scan. Empty for a non-finite
   // pose or no usable ray.
-  CellBox rayCells(const geometry::Pose2D& body_pose_in_map, const slam::LaserRays& rays,
-                   const LogOddsGrid& grid) const;
+  common::CellBox rayCells(const geometry::Pose2D& body_pose_in_map, const common::LaserRays& rays,
+                           const common::LogOddsGrid& grid) const;
 
  private:
   // The map-frame segment of one prepared ray under integrateRays' rules; false when skipped.
-  bool raySegment(double c, double s, double px, double py, const slam::LaserRay& ray, double* ox,
+  bool raySegment(double c, double s, double px, double py, const common::LaserRay& ray, double* ox,
                   double* oy, double* ex, double* ey, bool* hit) const;
 
   // The shared inverse sensor model for one ray between two cells (see integrateScan).
   void traceRay(int origin_col, int origin_row, int end_col, int end_row, bool hit,
-                LogOddsGrid* grid);
+                common::LogOddsGrid* grid);
 
   const MapperOptions options_;
   std::vector<std::pair<int, int>> ray_cells_;  // reused across rays and scans
 };
 
-}  // namespace mbot::mapping
+}  // namespace mbot::slam

@@ -1,8 +1,8 @@
-#include "mbot_core/sim/random.h"
+#include "mbot_core/common/random.h"
 
 #include <cmath>
 
-namespace mbot::sim {
+namespace mbot::common {
 
 double uniform01(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);  // 2^-53
@@ -21,4 +21,4 @@ uint64_t deriveSeed(uint64_t seed, uint64_t stream) {
   return z ^ (z >> 31);
 }
 
-}  // namespace mbot::sim
+}  // namespace mbot::common

@@ -8,7 +8,7 @@
 #include "mbot_core/planning/astar_planner.h"
 #include "mbot_core/planning/obstacle_distance_grid.h"
 
-namespace mbot::navigation {
+namespace mbot::planning {
 
 // The passable cells (planning::isPassable with min_clearance_m) whose centres lie within
 // tolerance_m of `goal` in x and in y (a square, as move_base searches), nearest centre first
@@ -19,4 +19,4 @@ std::vector<planning::WorldPoint> goalCandidates(const planning::ObstacleDistanc
                                                  double tolerance_m, double min_clearance_m,
                                                  std::size_t max_cells);
 
-}  // namespace mbot::navigation
+}  // namespace mbot::planning

@@ -1,9 +1,9 @@
-#include "mbot_core/mapping/map_saver_args.h"
+#include "mbot_core/common/map_saver_args.h"
 
 #include <charconv>
 #include <cmath>
 
-namespace mbot::mapping {
+namespace mbot::common {
 namespace {
 
 bool parseWholeInt(const std::string& s, int* out) {
@@ -79,4 +79,4 @@ MapSaverArgsResult parseMapSaverArgs(const std::vector<std::string>& args) {
 
 std::string mapSaverYamlPath(const MapSaverArgs& args) { return args.basename + ".yaml"; }
 
-}  // namespace mbot::mapping
+}  // namespace mbot::common
