@@ -2,7 +2,8 @@
 """Exploration of the maze (explore.test): waits for mission_report's summary and checks it:
 explored to the end (frontier_explorer done), at least 95 % of the reachable free space known,
 no collision, the robot back within 0.05 m of its start, the map saved as PGM + YAML and the PNG
-drawn. Prints the summary."""
+drawn, the map's walls where the world's are (wall precision >= 0.98, no free cell outside the
+world). Prints the summary."""
 import json
 import os
 import unittest
@@ -23,6 +24,14 @@ class ExploreTest(unittest.TestCase):
         self.assertEqual(r['collisions'], 0)
         self.assertLess(r['home_error_m'], 0.05)
         self.assertLess(r['final_pose_error_m'], 0.05)
+        # What explore_benchmark.py tables: exploration done before the mission (return home)
+        # ends, 99 % coverage reached, a path driven, and the walls of the map where the world's are.
+        self.assertIsNotNone(r['explore_done_s'])
+        self.assertLessEqual(r['explore_done_s'], r['time_s'])
+        self.assertIsNotNone(r['coverage_99_s'])
+        self.assertGreater(r['path_length_m'], 5.0)
+        self.assertGreaterEqual(r['wall_precision'], 0.98)
+        self.assertEqual(r['free_outside_world'], 0)
         self.assertTrue(r['map_file'] and os.path.exists(r['map_file']), r['map_file'])
         self.assertTrue(os.path.exists(os.path.splitext(r['map_file'])[0] + '.pgm'))
         self.assertTrue(r['png_file'] and os.path.getsize(r['png_file']) > 10000)

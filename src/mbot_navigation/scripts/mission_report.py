@@ -7,6 +7,11 @@ Waits for frontier_explorer's status `done` (or `failed`, or ~timeout_s of sim t
   - prints ONE summary line: time, explored area, share of the reachable free space that is known
     (when ~world_file is given), collisions, final pose error (SLAM vs ground truth) and distance
     from home,
+  - and reports in the JSON what a comparison of explorers needs: `explore_done_s` (sim time
+    from the first exploring status until the explorer first leaves exploring, i.e. starts home
+    or stops), `coverage_99_s` (until 99 % of the reachable free space was known; sampled every
+    2 s of sim time), `path_length_m` (ground truth) and, with ~world_file, `wall_precision`
+    (map_agreement's share of occupied map cells within 1.5 cells of a world wall),
   - publishes the numbers as JSON on ~summary (std_msgs/String, latched), writes ~report_file,
   - and exits when ~exit_when_done (the launch file marks it required: everything shuts down).
 
@@ -33,8 +38,8 @@ sys.path.insert(0, os.path.join(rospkg.RosPack().get_path('mbot_slam'), 'scripts
 import map_agreement  # noqa: E402  (map_server reader)
 
 
-def reachable_known(world, slam_msg, start_xy, clearance_m):
-    """(reachable free cells of the world, share of them known in the SLAM map).
+def reachable_cells(world, start_xy, clearance_m):
+    """World-frame centres (xs, ys) of the reachable free cells of the world.
 
     Reachable: world free cells 4-connected to the start cell through free cells whose centre is
     at least clearance_m from every occupied world cell (where the robot's centre can go), plus
@@ -72,17 +77,34 @@ def reachable_known(world, slam_msg, start_xy, clearance_m):
                 stack.append((nr, nc))
     reach = dilate(seen, False) & (grid == 0)
     rows, cols = np.nonzero(reach)
-    if not len(rows):
-        return 0, 0.0
+    return ox + (cols + 0.5) * res, oy + (rows + 0.5) * res
+
+
+def known_fraction(xs, ys, slam_msg):
+    """Share of the points (xs, ys) whose cell is known (free or occupied) in the SLAM map."""
+    if not len(xs):
+        return 0.0
     info = slam_msg.info
     data = np.array(slam_msg.data, dtype=np.int16).reshape(info.height, info.width)
-    xs, ys = ox + (cols + 0.5) * res, oy + (rows + 0.5) * res
     mc = np.floor((xs - info.origin.position.x) / info.resolution).astype(int)
     mr = np.floor((ys - info.origin.position.y) / info.resolution).astype(int)
     inside = (mc >= 0) & (mr >= 0) & (mc < info.width) & (mr < info.height)
-    known = np.zeros(len(rows), dtype=bool)
+    known = np.zeros(len(xs), dtype=bool)
     known[inside] = data[mr[inside], mc[inside]] >= 0
-    return int(len(rows)), float(known.mean())
+    return float(known.mean())
+
+
+def reachable_known(world, slam_msg, start_xy, clearance_m):
+    """(reachable free cells of the world, share of them known in the SLAM map)."""
+    xs, ys = reachable_cells(world, start_xy, clearance_m)
+    if not len(xs):
+        return 0, 0.0
+    return int(len(xs)), known_fraction(xs, ys, slam_msg)
+
+
+def path_length(truth):
+    """Length (m) of the ground-truth polyline [(t, x, y), ...]."""
+    return float(sum(math.hypot(b[1] - a[1], b[2] - a[2]) for a, b in zip(truth, truth[1:])))
 
 
 class MissionReport:
@@ -98,6 +120,9 @@ class MissionReport:
         self.home = (float(rospy.get_param('~home_x', 0.0)), float(rospy.get_param('~home_y', 0.0)))
         self.status = None
         self.started = None
+        self.explore_done = None  # when the explorer first left `exploring`
+        self.coverage_99 = None   # when 99 % of the reachable free space was first known
+        self.reach = None         # (xs, ys) of the reachable free world cells, computed once
         self.map = None
         self.truth = []   # (t, x, y)
         self.slam = None  # last PoseWithCovarianceStamped
@@ -116,6 +141,9 @@ class MissionReport:
             self.status = msg
             if self.started is None and msg.state == 'exploring':
                 self.started = rospy.Time.now()
+            elif (self.started is not None and self.explore_done is None and
+                  msg.state in ('returning_home', 'done', 'failed')):
+                self.explore_done = rospy.Time.now()
 
     def on_map(self, msg):
         with self.lock:
@@ -136,13 +164,29 @@ class MissionReport:
     def on_trajectory(self, msg):
         self.trajectory = msg
 
+    def sample_coverage(self, now):
+        """Records when 99 % of the reachable free space is first known (needs ~world_file)."""
+        with self.lock:
+            m, started = self.map, self.started
+        if m is None or started is None or self.coverage_99 is not None or not self.world_file:
+            return
+        if self.reach is None:
+            self.reach = reachable_cells(map_agreement.load(self.world_file), self.home,
+                                         self.clearance_m)
+        if known_fraction(self.reach[0], self.reach[1], m) >= 0.99:
+            self.coverage_99 = now
+
     def wait(self):
         rate = rospy.Rate(5)
         t0 = None
+        last_sample = None
         while not rospy.is_shutdown():
             now = rospy.Time.now()
             if t0 is None and not now.is_zero():
                 t0 = now
+            if not now.is_zero() and (last_sample is None or (now - last_sample).to_sec() >= 2.0):
+                last_sample = now
+                self.sample_coverage(now)
             with self.lock:
                 state = self.status.state if self.status else None
             if state in ('done', 'failed'):
@@ -225,6 +269,11 @@ class MissionReport:
                 r['reachable_free_cells'] = n
                 r['reachable_known_fraction'] = round(frac, 4)
             r['collisions'] = self.collisions
+            r['explore_done_s'] = (round((self.explore_done - start).to_sec(), 1)
+                                   if start and self.explore_done else None)
+            r['coverage_99_s'] = (round((self.coverage_99 - start).to_sec(), 1)
+                                  if start and self.coverage_99 else None)
+            r['path_length_m'] = round(path_length(self.truth), 2) if self.truth else None
             if self.truth and self.slam is not None:
                 p = self.slam.pose.pose.position
                 r['final_pose_error_m'] = round(math.hypot(p.x - self.truth[-1][1],
@@ -233,6 +282,14 @@ class MissionReport:
                 r['home_error_m'] = round(math.hypot(self.truth[-1][1] - home[0],
                                                      self.truth[-1][2] - home[1]), 4)
         r['map_file'] = self.save_map()
+        r['wall_precision'] = None
+        if self.world_file and r['map_file']:
+            try:
+                a = map_agreement.agreement(r['map_file'], self.world_file)
+                r['wall_precision'] = round(a['occupied_right'], 4)
+                r['free_outside_world'] = a['free_outside_world']
+            except Exception as e:  # noqa: BLE001 - a scoring failure must not lose the report
+                rospy.logerr('mission_report: map not scored: %s', e)
         os.makedirs(self.output_dir, exist_ok=True)
         png = os.path.join(self.output_dir, 'explore.png')
         try:
