@@ -5,8 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS roscpp rosbag sensor_msgs nav_msgs geometry_msgs std_msgs
-             std_srvs tf2 tf2_ros tf2_msgs tf2_geometry_msgs dynamic_reconfigure mbot_core mbot_msgs
-             mbot_ros_common)
+             std_srvs tf2 tf2_ros tf2_msgs tf2_geometry_msgs dynamic_reconfigure visualization_msgs
+             mbot_core mbot_msgs mbot_ros_common)
 
 generate_dynamic_reconfigure_options(cfg/Slam.cfg)
 catkin_package()
@@ -59,6 +59,9 @@ if(CATKIN_ENABLE_TESTING)
   # The node on the maze bag: topics, tf, tracking, reconfigure, services, /initialpose, bad
   # parameters.
   add_rostest(test/slam_node.test DEPENDENCIES mbot_slam)
+  # The node with backend:=graph on the maze bag: /slam/graph markers with loop closures, the
+  # back end's /map, static_map and save_map, the corrected pose, an /initialpose fold.
+  add_rostest(test/slam_graph.test DEPENDENCIES mbot_slam)
   # A real log: Freiburg 079 with noisy odometry (skipped without ../shared/datasets).
   add_rostest(test/freiburg.test DEPENDENCIES slam_offline)
   # map_server and map_saver on the maze world: /map, /map_metadata, static_map, saved files

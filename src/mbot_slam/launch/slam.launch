@@ -15,6 +15,7 @@
   <arg name="headless" default="false" doc="true: no rviz"/>
   <arg name="initial_std_xy_m" default="0.0"/>
   <arg name="initial_std_theta_rad" default="0.0"/>
+  <arg name="backend" default="none" doc="none | graph: loop closure behind the particle filter (/slam/graph in rviz)"/>
   <arg name="port" default="/tmp/mbot_sim_lcm" doc="simulated Pico port (tests and a second stack need their own)"/>
 
   <include file="$(find mbot_bringup)/launch/sim.launch">
@@ -37,6 +38,7 @@
     <arg name="yaw" value="$(arg yaw)"/>
     <arg name="initial_std_xy_m" value="$(arg initial_std_xy_m)"/>
     <arg name="initial_std_theta_rad" value="$(arg initial_std_theta_rad)"/>
+    <arg name="backend" value="$(arg backend)"/>
   </include>
 
   <node unless="$(arg headless)" pkg="rviz" type="rviz" name="rviz"

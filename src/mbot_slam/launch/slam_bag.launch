@@ -16,6 +16,7 @@
   <arg name="headless" default="false"/>
   <arg name="initial_std_xy_m" default="0.0"/>
   <arg name="initial_std_theta_rad" default="0.0"/>
+  <arg name="backend" default="none" doc="none | graph: loop closure behind the particle filter (/slam/graph in rviz)"/>
 
   <param name="use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(find mbot_description)/urdf/mbot_classic.urdf"/>
@@ -28,6 +29,7 @@
     <arg name="yaw" value="$(arg yaw)"/>
     <arg name="initial_std_xy_m" value="$(arg initial_std_xy_m)"/>
     <arg name="initial_std_theta_rad" value="$(arg initial_std_theta_rad)"/>
+    <arg name="backend" value="$(arg backend)"/>
   </include>
 
   <node pkg="rosbag" type="play" name="player" output="screen"

@@ -9,6 +9,7 @@
   <arg name="config" default="$(find mbot_bringup)/config/mbot_slam.yaml"/>
   <arg name="initial_std_xy_m" default="0.0" doc="first particle cloud's spread (m)"/>
   <arg name="initial_std_theta_rad" default="0.0"/>
+  <arg name="backend" default="none" doc="none | graph: the pose-graph back end (loop closure; slam and mapping modes)"/>
 
   <!-- respawn: a restarted node resumes its map and pose (state_dir in the config). -->
   <node pkg="mbot_slam" type="mbot_slam" name="mbot_slam" output="screen" respawn="true">
@@ -20,5 +21,6 @@
     <param name="initial_yaw_rad" value="$(arg yaw)"/>
     <param name="initial_std_xy_m" value="$(arg initial_std_xy_m)"/>
     <param name="initial_std_theta_rad" value="$(arg initial_std_theta_rad)"/>
+    <param name="backend" value="$(arg backend)"/>
   </node>
 </launch>

@@ -1,4 +1,23 @@
 // mbot_slam: the ROS node around SlamPipeline (see slam_node_main.cpp for the interface).
+//
+// backend: graph (slam and mapping modes). The particle filter stays the front end, on its own
+// map; every scan it maps goes, with its pose, rays and odometry, into a bounded queue
+// (graph/queue_size) served by mbot_core's AsyncLiveGraph worker thread, so matching and Ceres
+// never stall the scan callback. The worker keeps the correction C = map_graph <- map_frontend
+// of the newest keyframe, and hands out (at most every map_publish_period_s, at once after an
+// optimisation) the map drawn from the optimised keyframes and the graph. Published:
+//  - /map, /map_metadata, static_map, save_map: the back end's map (the front end's until its
+//    first keyframe);
+//  - /slam/pose, /slam/particles, /slam/trajectory and map -> odom: C (+) the front end's;
+//  - /slam/graph (latched MarkerArray, with each new map): keyframes, consecutive edges, loop
+//    closures (namespaces keyframes, edges, loop_closures).
+// Jumps of the front end's pose: /initialpose and ~global_localization first fold (foldGraph:
+// wait for the worker, run its pending optimisation, make the back end's map the front end's
+// map at the corrected map -> odom, restart the graph on it as its base), so the pose given in
+// the published map is a pose in the front end's map; then the pose is set. ~reset and the
+// clock jumping back forget the graph with the map. An odometry rebase keeps the graph (the
+// front end's pose does not jump) but gives it no odometry until its next keyframe. The restart
+// state holds the back end's map and the corrected pose; a resumed node starts a graph on it.
 #include "mbot_slam/slam_node.h"
 
 #include <dynamic_reconfigure/Config.h>
@@ -17,6 +36,7 @@
 #include <filesystem>
 
 #include "mbot_core/geometry/angles.h"
+#include "mbot_core/geometry/pose2d.h"
 #include "mbot_core/geometry/pose_input.h"
 #include "mbot_core/mapping/map_io.h"
 #include "mbot_ros_common/param_reader.h"
@@ -93,7 +113,26 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const SlamNodeOption
       tf_buffer_(ros::Duration(30.0)),
       tf_listener_(tf_buffer_, kMaxTfFutureS, "mbot_slam"),
       pipeline_(options, &tf_buffer_),
-      odom_watch_(options.odom_jump) {}
+      odom_watch_(options.odom_jump) {
+  if (options_.backend != "graph") return;
+  if (options_.slam.mode == mbot::slam::SlamMode::kLocalization) {
+    ROS_WARN(
+        "mbot_slam: parameter 'backend' = graph is ignored in localization mode (the map is "
+        "fixed): the particle filter alone");
+    return;
+  }
+  mbot::slam::LiveGraphOptions g;
+  g.backend = options_.graph;
+  g.grid = options_.slam.grid;
+  g.max_map_size_m = options_.slam.max_map_size_m;
+  g.map_grow_margin_m = options_.slam.map_grow_margin_m;
+  g.mapper = options_.slam.mapper;
+  g.queue_size = options_.graph_queue_size;
+  g.output_period_s = options_.map_publish_period_s;
+  graph_ = std::make_unique<mbot::slam::AsyncLiveGraph>(g);  // options validated in finalize()
+}
+
+Pose2D SlamNode::correction() const { return graph_ ? graph_->correction() : Pose2D{}; }
 
 bool SlamNode::start(std::string* error) {
   if (options_.slam.mode == mbot::slam::SlamMode::kLocalization) {
@@ -114,6 +153,7 @@ bool SlamNode::start(std::string* error) {
   pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("slam/pose", 10);
   particles_pub_ = nh_.advertise<geometry_msgs::PoseArray>("slam/particles", 2);
   path_pub_ = nh_.advertise<nav_msgs::Path>("slam/trajectory", 1, true);
+  if (graph_) graph_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("slam/graph", 1, true);
   scan_sub_ = nh_.subscribe("scan", 20, &SlamNode::onScan, this);
   initial_pose_sub_ = nh_.subscribe("initialpose", 2, &SlamNode::onInitialPose, this);
   save_srv_ = pnh_.advertiseService("save_map", &SlamNode::onSaveMap, this);
@@ -125,9 +165,10 @@ bool SlamNode::start(std::string* error) {
   setUpState();
   timer_ = nh_.createTimer(ros::Duration(0.02), &SlamNode::onTimer, this);
   publishMap(true);
-  ROS_INFO("mbot_slam: mode %s, sensor model %s, %d particles, frames %s -> %s -> %s",
+  ROS_INFO("mbot_slam: mode %s, sensor model %s, %d particles, frames %s -> %s -> %s, back end %s",
            options_.mode.c_str(), options_.sensor_model.c_str(), options_.slam.filter.num_particles,
-           options_.map_frame.c_str(), options_.odom_frame.c_str(), options_.base_frame.c_str());
+           options_.map_frame.c_str(), options_.odom_frame.c_str(), options_.base_frame.c_str(),
+           graph_ ? "graph" : "none");
   return true;
 }
 
@@ -175,6 +216,7 @@ void SlamNode::checkClock(const ros::Time& now) {
   pipeline_.clearQueue();
   odom_watch_.reset();
   pipeline_.slam().reset();
+  restartGraph(nullptr);
   trajectory_.poses.clear();
   have_transform_ = false;
   last_stamp_ = ros::Time();
@@ -247,6 +289,8 @@ void SlamNode::maybeResume(const ros::Time& now) {
       "when it was saved",
       state_path_.c_str(), age, snapshot.has_grid ? "restored" : "from map_file", snapshot.pose.x,
       snapshot.pose.y, snapshot.pose.theta);
+  // The saved map is the back end's (maybeSaveState): the new graph draws on it.
+  restartGraph(pipeline_.slam().grid());
   publishMap(true);
 }
 
@@ -259,6 +303,17 @@ void SlamNode::maybeSaveState() {
   }
   last_state_save_ = now;
   mbot::slam::SlamSnapshot snapshot = pipeline_.slam().snapshot();
+  if (graph_ && graph_output_ && graph_output_->grid && snapshot.has_grid) {
+    // The back end's map (what /map shows) and the corrected pose: a respawned node resumes
+    // in the published map, and a new graph starts on it (maybeResume).
+    const mbot::mapping::LogOddsGrid& g = *graph_output_->grid;
+    const Pose2D c = correction();
+    snapshot.grid = g.options();
+    snapshot.log_odds = g.logOdds();
+    snapshot.observed = g.observedMask();
+    snapshot.pose = mbot::geometry::compose(c, snapshot.pose);
+    snapshot.map_to_odom = mbot::geometry::compose(c, snapshot.map_to_odom);
+  }
   snapshot.run_id = run_id_;
   snapshot.stamp_s = last_stamp_.toSec();
   state_writer_->submit(state_path_, std::move(snapshot));
@@ -336,13 +391,21 @@ void SlamNode::onOutcome(const ScanOutcome& o) {
                        "(localization mode: the map is fixed): the robot is leaving the map",
                        u.rays_off_map, u.rays_checked, options_.map_file.c_str());
   }
+  feedGraph(o);
+  if (global_after_fold_) {
+    // The fold's restore took effect on this scan: now the global spread.
+    global_after_fold_ = false;
+    ROS_INFO("mbot_slam: global localization %s",
+             pipeline_.slam().initializeGlobal() ? "started" : "impossible (no map)");
+  }
   ros::Time stamp;
   stamp.fromSec(o.stamp_s);
   last_stamp_ = stamp;
   have_transform_ = true;
   publishTransform(stamp);
 
-  const Pose2D pose = o.update.pose;
+  const Pose2D c = correction();
+  const Pose2D pose = mbot::geometry::compose(c, o.update.pose);
   geometry_msgs::PoseWithCovarianceStamped pose_msg;
   pose_msg.header.stamp = stamp;
   pose_msg.header.frame_id = options_.map_frame;
@@ -352,8 +415,9 @@ void SlamNode::onOutcome(const ScanOutcome& o) {
   double sw = 0.0, cxx = 0.0, cyy = 0.0, cxy = 0.0, ctt = 0.0;
   for (const auto& p : particles) {
     const double w = p.weight;
-    const double dx = p.pose.x - pose.x, dy = p.pose.y - pose.y;
-    const double dt = mbot::geometry::wrapAngle(p.pose.theta - pose.theta);
+    const Pose2D q = mbot::geometry::compose(c, p.pose);
+    const double dx = q.x - pose.x, dy = q.y - pose.y;
+    const double dt = mbot::geometry::wrapAngle(q.theta - pose.theta);
     sw += w;
     cxx += w * dx * dx;
     cyy += w * dy * dy;
@@ -372,7 +436,9 @@ void SlamNode::onOutcome(const ScanOutcome& o) {
     geometry_msgs::PoseArray cloud;
     cloud.header = pose_msg.header;
     cloud.poses.reserve(particles.size());
-    for (const auto& p : particles) cloud.poses.push_back(toPoseMsg(p.pose));
+    for (const auto& p : particles) {
+      cloud.poses.push_back(toPoseMsg(mbot::geometry::compose(c, p.pose)));
+    }
     particles_pub_.publish(cloud);
   }
 
@@ -390,7 +456,7 @@ void SlamNode::onOutcome(const ScanOutcome& o) {
 
 void SlamNode::publishTransform(const ros::Time& stamp) {
   if (!options_.publish_tf || !have_transform_) return;
-  const Pose2D m = pipeline_.slam().mapToOdom();
+  const Pose2D m = mbot::geometry::compose(correction(), pipeline_.slam().mapToOdom());
   geometry_msgs::TransformStamped t;
   t.header.stamp = std::max(stamp, last_stamp_) + ros::Duration(options_.transform_tolerance_s);
   // tf2 warns about (and drops) a second transform with the same stamp: on simulated time the
@@ -406,6 +472,8 @@ void SlamNode::publishTransform(const ros::Time& stamp) {
 }
 
 void SlamNode::publishMap(bool force) {
+  // With the back end, its map once it has one (it throttles itself to map_publish_period_s).
+  if (graph_ && (takeGraphOutput() || graph_output_)) return;
   const mbot::slam::SlamSystem& slam = pipeline_.slam();
   if (!slam.hasMap() || slam.mapVersion() == published_map_version_) return;
   const ros::WallTime now = ros::WallTime::now();
@@ -447,9 +515,11 @@ void SlamNode::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::Con
     refuse(in.reason);
     return;
   }
-  const bool have_map = pipeline_.slam().hasMap();
+  const bool graph_map = graph_output_ && graph_output_->grid;
+  const bool have_map = graph_map || pipeline_.slam().hasMap();
   const mbot::mapping::OccupancyMap map =
-      have_map ? pipeline_.slam().map() : mbot::mapping::OccupancyMap{};
+      graph_map ? graph_output_->map
+                : (have_map ? pipeline_.slam().map() : mbot::mapping::OccupancyMap{});
   mbot::geometry::CovarianceOptions spread;
   if (have_map) {
     // A spread wider than the map is no pose at all.
@@ -485,7 +555,19 @@ void SlamNode::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::Con
   const double std_theta = std::sqrt(cov.var_yaw_rad2);
   // Localize only, moving or not, until the cloud has had the scans to converge: the navigation
   // nodes hold the robot while the spread is large.
-  pipeline_.slam().setPose(pose, std_xy, std_theta, options_.relocalize_scans);
+  std::string why;
+  if (graph_ && !foldGraph(&pose, std_xy, std_theta, options_.relocalize_scans, &why)) {
+    // The pose is in the published (corrected) map: the front end's is C^-1 of it.
+    ROS_WARN(
+        "mbot_slam: /initialpose: the back end's map not folded (%s): pose set in the front "
+        "end's map",
+        why.c_str());
+    pipeline_.slam().setPose(mbot::geometry::compose(mbot::geometry::inverse(correction()), pose),
+                             std_xy, std_theta, options_.relocalize_scans);
+    restartGraph(nullptr);
+  } else if (!graph_) {
+    pipeline_.slam().setPose(pose, std_xy, std_theta, options_.relocalize_scans);
+  }
   ROS_INFO("mbot_slam: initial pose x %.3f y %.3f yaw %.3f (std %.3f m, %.3f rad)", pose.x, pose.y,
            pose.theta, std_xy, std_theta);
 }
@@ -496,7 +578,10 @@ bool SlamNode::onSaveMap(mbot_msgs::SaveMap::Request& req, mbot_msgs::SaveMap::R
   if (!pipeline_.slam().hasMap()) {
     res.success = false;
     res.message = "no map yet";
-  } else if (!mbot::mapping::saveMap(path, pipeline_.slam().map(), &error)) {
+  } else if (!mbot::mapping::saveMap(
+                 path,
+                 graph_output_ && graph_output_->grid ? graph_output_->map : pipeline_.slam().map(),
+                 &error)) {
     res.success = false;
     res.message = error;
   } else {
@@ -509,6 +594,7 @@ bool SlamNode::onSaveMap(mbot_msgs::SaveMap::Request& req, mbot_msgs::SaveMap::R
 
 bool SlamNode::onReset(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
   pipeline_.slam().reset();
+  restartGraph(nullptr);
   trajectory_.poses.clear();
   ROS_INFO("mbot_slam: reset");
   publishMap(true);
@@ -516,6 +602,17 @@ bool SlamNode::onReset(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
 }
 
 bool SlamNode::onGlobal(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+  if (graph_ && pipeline_.slam().hasMap() && options_.slam.mode == mbot::slam::SlamMode::kSlam) {
+    // Spread over the published map: fold it into the front end first; the spread follows on
+    // the next scan (after the fold's restore).
+    std::string why;
+    if (foldGraph(nullptr, 0.0, 0.0, 0, &why)) {
+      global_after_fold_ = true;
+      ROS_INFO("mbot_slam: global localization starts with the next scan");
+      return true;
+    }
+    ROS_WARN("mbot_slam: global localization on the front end's map: %s", why.c_str());
+  }
   const bool ok = pipeline_.slam().initializeGlobal();
   ROS_INFO("mbot_slam: global localization %s", ok ? "started" : "impossible (no map)");
   return true;
@@ -545,6 +642,168 @@ void SlamNode::onReconfigure(SlamConfig& config, uint32_t) {
   ROS_INFO_THROTTLE(1.0, "mbot_slam: reconfigured (%s, %d particles, k1 %.4g, k2 %.4g)",
                     options_.sensor_model.c_str(), options_.slam.filter.num_particles,
                     options_.slam.filter.action.k1, options_.slam.filter.action.k2);
+}
+
+void SlamNode::feedGraph(const ScanOutcome& o) {
+  if (!graph_) return;
+  if (o.odometry_jump) graph_odom_break_ = true;
+  if (!o.update.mapped) return;  // relocalizing, or standing still (map_update_min_*)
+  mbot::slam::GraphScan scan;
+  scan.stamp_s = o.stamp_s;
+  scan.frontend_pose = o.update.pose;
+  scan.rays = pipeline_.lastRays();
+  scan.has_odom = true;
+  scan.odom = o.odom;
+  scan.odom_break = graph_odom_break_;
+  graph_odom_break_ = false;
+  if (!graph_->push(std::move(scan))) {
+    ROS_WARN_THROTTLE(kLogThrottleS,
+                      "mbot_slam: the back end is behind (graph/queue_size %d full): its oldest "
+                      "scan dropped (%lu so far)",
+                      options_.graph_queue_size, static_cast<unsigned long>(graph_->dropped()));
+  }
+}
+
+bool SlamNode::takeGraphOutput() {
+  std::shared_ptr<const GraphOutput> out = graph_->takeOutput();
+  if (!out) return false;
+  graph_output_ = out;
+  if (out->grid) {
+    published_map_ = toOccupancyGrid(out->map, options_.map_frame,
+                                     last_stamp_.isZero() ? ros::Time::now() : last_stamp_);
+    metadata_pub_.publish(published_map_.info);
+    map_pub_.publish(published_map_);
+    last_map_publish_ = ros::WallTime::now();
+  }
+  if (out->map_limit_reached) {
+    ROS_ERROR_THROTTLE(kLogThrottleS,
+                       "mbot_slam: the back end's map reaches beyond the largest map allowed "
+                       "(max_map_size_m %.1f): what lies beyond is not drawn",
+                       options_.slam.max_map_size_m);
+  }
+  publishGraph(*out);
+  const mbot::slam::AsyncLiveGraph::Timing t = graph_->timing();
+  const mbot::slam::BackendStats& st = out->stats;
+  ROS_INFO_THROTTLE(out->optimized ? 0.0 : 30.0,
+                    "mbot_slam: graph: %d keyframes, %d loop closures (%d removed), %d "
+                    "optimisations; per scan %.2f ms mean, %.1f ms max; %lu optimising scans "
+                    "%.1f ms mean; queue %lu, longest wait %.2f s, %lu dropped",
+                    st.keyframes, st.closures_accepted, st.closures_removed, st.optimizations,
+                    t.scans ? 1e3 * t.add_wall_s / t.scans : 0.0, 1e3 * t.max_add_wall_s,
+                    static_cast<unsigned long>(t.optimized_scans),
+                    t.optimized_scans ? 1e3 * t.optimized_add_wall_s / t.optimized_scans : 0.0,
+                    static_cast<unsigned long>(graph_->queued()), t.max_wait_s,
+                    static_cast<unsigned long>(graph_->dropped()));
+  return true;
+}
+
+void SlamNode::publishGraph(const GraphOutput& out) {
+  visualization_msgs::MarkerArray array;
+  std_msgs::Header header;
+  header.frame_id = options_.map_frame;
+  header.stamp = last_stamp_.isZero() ? ros::Time::now() : last_stamp_;
+  visualization_msgs::Marker clear;
+  clear.header = header;
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  array.markers.push_back(clear);
+  auto marker = [&](const std::string& ns, int type, double scale, float r, float g, float b) {
+    visualization_msgs::Marker m;
+    m.header = header;
+    m.ns = ns;
+    m.id = 0;
+    m.type = type;
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose.orientation.w = 1.0;
+    m.scale.x = m.scale.y = m.scale.z = scale;
+    m.color.r = r;
+    m.color.g = g;
+    m.color.b = b;
+    m.color.a = 1.0f;
+    return m;
+  };
+  auto point = [](const Pose2D& p) {
+    geometry_msgs::Point q;
+    q.x = p.x;
+    q.y = p.y;
+    return q;
+  };
+  const std::vector<Pose2D>& kf = out.view.keyframes;
+  visualization_msgs::Marker nodes =
+      marker("keyframes", visualization_msgs::Marker::SPHERE_LIST, 0.05, 0.1f, 0.4f, 1.0f);
+  visualization_msgs::Marker edges =
+      marker("edges", visualization_msgs::Marker::LINE_LIST, 0.015, 0.2f, 0.8f, 0.2f);
+  visualization_msgs::Marker loops =
+      marker("loop_closures", visualization_msgs::Marker::LINE_LIST, 0.03, 1.0f, 0.1f, 0.8f);
+  for (size_t i = 0; i < kf.size(); ++i) {
+    nodes.points.push_back(point(kf[i]));
+    if (i > 0) {
+      edges.points.push_back(point(kf[i - 1]));
+      edges.points.push_back(point(kf[i]));
+    }
+  }
+  for (const auto& [from, to] : out.view.closures) {
+    if (from < 0 || to < 0 || from >= static_cast<int>(kf.size()) ||
+        to >= static_cast<int>(kf.size())) {
+      continue;
+    }
+    loops.points.push_back(point(kf[from]));
+    loops.points.push_back(point(kf[to]));
+  }
+  for (visualization_msgs::Marker* m : {&nodes, &edges, &loops}) {
+    if (!m->points.empty()) array.markers.push_back(std::move(*m));
+  }
+  graph_pub_.publish(array);
+}
+
+bool SlamNode::foldGraph(const Pose2D* pose, double std_xy_m, double std_theta_rad,
+                         int relocalize_scans, std::string* why) {
+  const ros::WallTime start = ros::WallTime::now();
+  const std::shared_ptr<const GraphOutput> out = graph_->drain();  // blocks: see the brief above
+  mbot::slam::SlamSystem& slam = pipeline_.slam();
+  if (!out || !out->grid || !slam.grid()) {
+    // No keyframe yet: nothing to fold; the front end's map is the map.
+    if (pose) slam.setPose(*pose, std_xy_m, std_theta_rad, relocalize_scans);
+    restartGraph(nullptr);
+    return true;
+  }
+  const Pose2D c = out->correction;
+  mbot::slam::SlamSnapshot snapshot = slam.snapshot();
+  snapshot.grid = out->grid->options();
+  snapshot.log_odds = out->grid->logOdds();
+  snapshot.observed = out->grid->observedMask();
+  snapshot.has_grid = true;
+  const Pose2D f_m2o = slam.mapToOdom();
+  const Pose2D odom = mbot::geometry::compose(mbot::geometry::inverse(f_m2o), slam.pose());
+  if (pose) {
+    snapshot.pose = *pose;
+    snapshot.map_to_odom = mbot::geometry::compose(*pose, mbot::geometry::inverse(odom));
+  } else {
+    snapshot.pose = mbot::geometry::compose(c, slam.pose());
+    snapshot.map_to_odom = mbot::geometry::compose(c, f_m2o);
+  }
+  if (!slam.restore(snapshot, std_xy_m, std_theta_rad, why, relocalize_scans)) return false;
+  const int keyframes = out->stats.keyframes;
+  restartGraph(slam.grid());
+  ROS_INFO(
+      "mbot_slam: the back end's map (%d keyframes) folded into the front end's in %.3f s; "
+      "a new graph starts on it",
+      keyframes, (ros::WallTime::now() - start).toSec());
+  return true;
+}
+
+void SlamNode::restartGraph(const mbot::mapping::LogOddsGrid* base) {
+  if (!graph_) return;
+  graph_->restart(base ? std::make_unique<mbot::mapping::LogOddsGrid>(*base) : nullptr);
+  graph_output_.reset();
+  // The old graph off rviz (the new one follows with its first keyframe).
+  if (!graph_pub_) return;
+  visualization_msgs::MarkerArray clear;
+  clear.markers.resize(1);
+  clear.markers[0].header.frame_id = options_.map_frame;
+  clear.markers[0].action = visualization_msgs::Marker::DELETEALL;
+  graph_pub_.publish(clear);
+  graph_odom_break_ = false;
+  global_after_fold_ = false;
 }
 
 }  // namespace mbot_slam

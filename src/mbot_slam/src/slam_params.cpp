@@ -6,6 +6,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <utility>
 
 namespace mbot_slam {
 namespace {
@@ -148,10 +149,23 @@ std::string SlamNodeOptions::finalize() {
   if (!(scan.min_range_m < scan.max_range_m)) {
     return "parameter 'min_range_m' must be below 'max_range_m'";
   }
+  if (backend != "none" && backend != "graph") {
+    return "parameter 'backend' = '" + backend + "' must be none or graph";
+  }
   std::string e = scan.validate();
   if (e.empty()) e = admission.validate("scan_");
   if (e.empty()) e = odom_jump.validate("odom_");
   if (e.empty()) e = slam.validate();
+  if (e.empty()) {
+    // Named as the keys are: graph/matcher_X, graph/X for the optimiser's.
+    e = graph.validate("graph/");
+    for (const auto& [from, to] :
+         {std::pair<std::string, std::string>{"graph/matcher.", "graph/matcher_"},
+          {"graph/optimizer.", "graph/"}}) {
+      const size_t at = e.find(from);
+      if (at != std::string::npos) e.replace(at, from.size(), to);
+    }
+  }
   return e.empty() ? "" : "invalid parameters: " + e;
 }
 

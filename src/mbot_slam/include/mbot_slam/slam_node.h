@@ -13,10 +13,12 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <memory>
 #include <string>
 
+#include "mbot_core/slam/pose_graph_live.h"
 #include "mbot_msgs/SaveMap.h"
 #include "mbot_ros_common/tf_guard.h"
 #include "mbot_slam/SlamConfig.h"
@@ -57,6 +59,22 @@ class SlamNode {
   void maybeResume(const ros::Time& now);
   void maybeSaveState();
 
+  // The pose-graph back end (backend: graph; null otherwise). See slam_node.cpp's comment.
+  using GraphOutput = mbot::slam::AsyncLiveGraph::Output;
+  // map_graph <- map_frontend: identity without the back end.
+  mbot::geometry::Pose2D correction() const;
+  void feedGraph(const ScanOutcome& o);
+  // The graph's newest Output -> /map, /map_metadata, /slam/graph; false when none is new.
+  bool takeGraphOutput();
+  void publishGraph(const GraphOutput& out);
+  // Before a jump of the front end's pose: waits for the back end, makes its map the front
+  // end's map (SlamSystem::restore) at the corrected map -> odom (or at *pose) and restarts the
+  // graph on it. False with *why (nothing changed) when the front end refuses it.
+  bool foldGraph(const mbot::geometry::Pose2D* pose, double std_xy_m, double std_theta_rad,
+                 int relocalize_scans, std::string* why);
+  // Forgets the graph; the next one starts on `base` (null: an empty map).
+  void restartGraph(const mbot::mapping::LogOddsGrid* base);
+
   SlamNodeOptions options_;
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
@@ -85,6 +103,12 @@ class SlamNode {
   bool resume_checked_ = false;
   ros::WallTime last_state_save_;
   std::unique_ptr<StateWriter> state_writer_;
+  std::unique_ptr<mbot::slam::AsyncLiveGraph> graph_;
+  ros::Publisher graph_pub_;
+  std::shared_ptr<const GraphOutput> graph_output_;  // the one on /map (this generation)
+  bool graph_odom_break_ = false;                    // an odometry rebase since the last feed
+  bool global_after_fold_ = false;                   // ~global_localization after a fold
+  uint64_t graph_drops_logged_ = 0;
 };
 
 }  // namespace mbot_slam

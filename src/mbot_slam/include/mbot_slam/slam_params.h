@@ -8,6 +8,7 @@
 #include <string>
 
 #include "mbot_core/slam/input_checks.h"
+#include "mbot_core/slam/pose_graph_backend.h"
 #include "mbot_core/slam/scan_preparation.h"
 #include "mbot_core/slam/slam_system.h"
 
@@ -58,6 +59,14 @@ struct SlamNodeOptions {
   double resume_max_age_s = 60.0;
   double resume_std_xy_m = 0.05;
   double resume_std_theta_rad = 0.05;
+
+  // The pose-graph back end (node only; slam_offline has --backend / --graph-set): none (the
+  // particle filter alone) | graph (loop closure behind it, slam and mapping modes). Its
+  // options are the graph/ keys (PoseGraphBackendOptions' field names; matcher.X is
+  // graph/matcher_X, optimizer.X is graph/X); graph_queue_size scans wait for its worker.
+  std::string backend = "none";
+  mbot::slam::PoseGraphBackendOptions graph;
+  int graph_queue_size = 200;
 
   // Converts the names (mode, sensor_model) and the grid size into `slam`; empty when valid,
   // else a message naming the key.
@@ -118,6 +127,60 @@ void visitParams(SlamNodeOptions* o, Visitor& v) {
   v.real("resume_max_age_s", &o->resume_max_age_s, 0.0, 1e6, false);
   v.real("resume_std_xy_m", &o->resume_std_xy_m, 0.0, 10.0, false);
   v.real("resume_std_theta_rad", &o->resume_std_theta_rad, 0.0, 3.2, false);
+  // The pose-graph back end (start-up only).
+  mbot::slam::PoseGraphBackendOptions& g = o->graph;
+  v.text("backend", &o->backend, false);
+  v.integer("graph/queue_size", &o->graph_queue_size, 1, 1000000, false);
+  v.real("graph/keyframe_min_dist_m", &g.keyframe_min_dist_m, 0.0, 100.0, false);
+  v.real("graph/keyframe_min_angle_rad", &g.keyframe_min_angle_rad, 0.0, 10.0, false);
+  v.real("graph/point_spacing_m", &g.point_spacing_m, 0.0, 10.0, false);
+  v.real("graph/odom_sigma_xy_m", &g.odom_sigma_xy_m, 0.0, 100.0, false);
+  v.real("graph/odom_sigma_xy_per_m", &g.odom_sigma_xy_per_m, 0.0, 100.0, false);
+  v.real("graph/odom_sigma_theta_rad", &g.odom_sigma_theta_rad, 0.0, 10.0, false);
+  v.real("graph/odom_sigma_theta_per_rad", &g.odom_sigma_theta_per_rad, 0.0, 100.0, false);
+  v.real("graph/odom_sigma_theta_per_m", &g.odom_sigma_theta_per_m, 0.0, 100.0, false);
+  v.flag("graph/local_match", &g.local_match, false);
+  v.integer("graph/local_match_keyframes", &g.local_match_keyframes, 0, 10000, false);
+  v.real("graph/local_search_xy_m", &g.local_search_xy_m, 0.0, 100.0, false);
+  v.real("graph/local_search_theta_rad", &g.local_search_theta_rad, 0.0, 10.0, false);
+  v.real("graph/local_min_score", &g.local_min_score, 0.0, 1.0, false);
+  v.real("graph/local_override_margin", &g.local_override_margin, 0.0, 1.0, false);
+  v.real("graph/local_min_margin", &g.local_min_margin, 0.0, 1.0, false);
+  v.real("graph/local_ambiguity_xy_m", &g.local_ambiguity_xy_m, 0.0, 100.0, false);
+  v.real("graph/local_ambiguity_theta_rad", &g.local_ambiguity_theta_rad, 0.0, 10.0, false);
+  v.flag("graph/local_use_odometry", &g.local_use_odometry, false);
+  v.real("graph/local_query_spacing_m", &g.local_query_spacing_m, 0.0, 10.0, false);
+  v.real("graph/local_sigma_xy_m", &g.local_sigma_xy_m, 0.0, 100.0, false);
+  v.real("graph/local_sigma_theta_rad", &g.local_sigma_theta_rad, 0.0, 10.0, false);
+  v.flag("graph/loop_closure", &g.loop_closure, false);
+  v.integer("graph/loop_check_every", &g.loop_check_every, 0, 100000, false);
+  v.real("graph/loop_min_travel_m", &g.loop_min_travel_m, 0.0, 1e5, false);
+  v.integer("graph/loop_max_candidates", &g.loop_max_candidates, 0, 1000, false);
+  v.integer("graph/submap_keyframes", &g.submap_keyframes, 0, 10000, false);
+  v.integer("graph/query_keyframes", &g.query_keyframes, 0, 10000, false);
+  v.real("graph/loop_search_xy_m", &g.loop_search_xy_m, 0.0, 1000.0, false);
+  v.real("graph/loop_search_xy_per_m", &g.loop_search_xy_per_m, 0.0, 100.0, false);
+  v.real("graph/loop_search_max_xy_m", &g.loop_search_max_xy_m, 0.0, 1000.0, false);
+  v.real("graph/loop_search_theta_rad", &g.loop_search_theta_rad, 0.0, 10.0, false);
+  v.real("graph/loop_search_theta_per_m", &g.loop_search_theta_per_m, 0.0, 10.0, false);
+  v.real("graph/loop_search_max_theta_rad", &g.loop_search_max_theta_rad, 0.0, 10.0, false);
+  v.real("graph/loop_min_score", &g.loop_min_score, 0.0, 1.0, false);
+  v.real("graph/loop_min_margin", &g.loop_min_margin, 0.0, 1.0, false);
+  v.real("graph/loop_agree_xy_m", &g.loop_agree_xy_m, 0.0, 100.0, false);
+  v.real("graph/loop_agree_theta_rad", &g.loop_agree_theta_rad, 0.0, 10.0, false);
+  v.real("graph/loop_ambiguity_xy_m", &g.loop_ambiguity_xy_m, 0.0, 100.0, false);
+  v.real("graph/loop_ambiguity_theta_rad", &g.loop_ambiguity_theta_rad, 0.0, 10.0, false);
+  v.real("graph/loop_sigma_xy_m", &g.loop_sigma_xy_m, 0.0, 100.0, false);
+  v.real("graph/loop_sigma_theta_rad", &g.loop_sigma_theta_rad, 0.0, 10.0, false);
+  v.real("graph/loop_max_error_sigmas", &g.loop_max_error_sigmas, 0.0, 1e6, false);
+  v.integer("graph/optimize_every_keyframes", &g.optimize_every_keyframes, 0, 100000, false);
+  v.real("graph/matcher_resolution_m", &g.matcher.resolution_m, 0.0, 10.0, false);
+  v.real("graph/matcher_sigma_m", &g.matcher.sigma_m, 0.0, 10.0, false);
+  v.integer("graph/matcher_coarse_factor", &g.matcher.coarse_factor, 0, 64, false);
+  v.real("graph/matcher_angle_step_rad", &g.matcher.angle_step_rad, 0.0, 1.0, false);
+  v.real("graph/loss_scale", &g.optimizer.loss_scale, 0.0, 1e6, false);
+  v.real("graph/initial_loss_scale", &g.optimizer.initial_loss_scale, 0.0, 1e6, false);
+  v.integer("graph/max_iterations", &g.optimizer.max_iterations, 0, 100000, false);
   // Live.
   v.flag("global_localization", &s.global_localization, true);
   v.real("initial_std_xy_m", &s.initial_std_xy_m, 0.0, 100.0, true);
