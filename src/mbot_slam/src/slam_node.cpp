@@ -684,7 +684,8 @@ bool SlamNode::takeGraphOutput() {
   publishGraph(*out);
   const mbot::slam::AsyncLiveGraph::Timing t = graph_->timing();
   const mbot::slam::BackendStats& st = out->stats;
-  ROS_INFO_THROTTLE(out->optimized ? 0.0 : 30.0,
+  const double log_period_s = out->optimized ? 0.0 : 30.0;  // (the macro does not bracket it)
+  ROS_INFO_THROTTLE(log_period_s,
                     "mbot_slam: graph: %d keyframes, %d loop closures (%d removed), %d "
                     "optimisations; per scan %.2f ms mean, %.1f ms max; %lu optimising scans "
                     "%.1f ms mean; queue %lu, longest wait %.2f s, %lu dropped",
