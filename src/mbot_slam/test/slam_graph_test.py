@@ -4,15 +4,19 @@ keyframes, their consecutive edges and at least one loop closure (the test lets 
 agree with the estimate in: on the maze the particle filter leaves nothing to correct), in their
 own namespaces and in the map frame; /map is drawn from the keyframes (static_map answers with
 it, save_map writes it), /slam/pose follows the simulator's ground truth; an /initialpose folds
-the back end's map into the front end and restarts the graph without losing the map."""
+the back end's map into the front end and restarts the graph without losing the map; a kill -9
+of the node: the respawned node resumes on the back end's map and starts a graph on it."""
 import math
 import os
 import shutil
+import signal
+import xmlrpc.client
 import tempfile
 import threading
 import time
 import unittest
 
+import rosgraph
 import rospy
 import rostest
 from geometry_msgs.msg import PoseWithCovarianceStamped
@@ -29,6 +33,15 @@ def wait_wall(predicate, timeout_s, what):
             return
         time.sleep(0.05)
     raise AssertionError('timed out (%.0f s) waiting for %s' % (timeout_s, what))
+
+
+def slam_pid():
+    try:
+        uri = rosgraph.Master('/slam_graph_test').lookupNode('/mbot_slam')
+        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid('/slam_graph_test')
+        return pid if code == 1 else None
+    except Exception:  # not registered (yet), or dead
+        return None
 
 
 def by_ns(array):
@@ -57,8 +70,8 @@ class SlamGraphTest(unittest.TestCase):
         rospy.Subscriber('map', OccupancyGrid, cls.on_map)
         rospy.Subscriber('mbot_sim/ground_truth', Odometry, cls.on_truth)
         rospy.Subscriber('slam/pose', PoseWithCovarianceStamped, cls.on_pose)
-        cls.initial_pub = rospy.Publisher('initialpose', PoseWithCovarianceStamped, queue_size=1,
-                                          latch=True)
+        # Not latched: a respawned node would take it again.
+        cls.initial_pub = rospy.Publisher('initialpose', PoseWithCovarianceStamped, queue_size=1)
 
     @classmethod
     def on_graph(cls, msg):
@@ -185,6 +198,7 @@ class SlamGraphTest(unittest.TestCase):
         msg.pose.pose.orientation.w = math.cos(th / 2)
         msg.pose.covariance[0] = msg.pose.covariance[7] = 0.02 ** 2
         msg.pose.covariance[35] = 0.02 ** 2
+        wait_wall(lambda: self.initial_pub.get_num_connections() > 0, 10, '/initialpose subscriber')
         with self.lock:
             seen = len(self.graphs)
         self.initial_pub.publish(msg)
@@ -200,6 +214,29 @@ class SlamGraphTest(unittest.TestCase):
         self.check_graph(self.latest_graph())
         self.assertGreater(known_cells(self.map), 0.95 * known_before)
         worst, n = self.pose_error(since_s=t + 2.0)
+        self.assertGreater(n, 10)
+        self.assertLess(worst, 0.1)
+
+        # 3. kill -9 after a state save (every 5 s, wall): the respawned node resumes on the
+        # back end's map (nothing lost) and its new graph grows on it.
+        time.sleep(6.0)
+        pid = slam_pid()
+        self.assertIsNotNone(pid)
+        known_before = known_cells(self.map)
+        with self.lock:
+            t_kill = self.poses[-1][0]
+            seen = len(self.graphs)
+        os.kill(pid, signal.SIGKILL)
+        wait_wall(lambda: slam_pid() not in (None, pid), 30, 'the respawned node')
+
+        def regrown():
+            with self.lock:
+                later = [g for g in self.graphs[seen:] if by_ns(g)]
+            return later and len(by_ns(later[-1])['keyframes'].points) > 10
+        wait_wall(regrown, 40, 'a graph in the respawned node')
+        self.check_graph(self.latest_graph())
+        self.assertGreater(known_cells(self.map), 0.95 * known_before)
+        worst, n = self.pose_error(since_s=t_kill + 3.0)
         self.assertGreater(n, 10)
         self.assertLess(worst, 0.1)
 
