@@ -10,6 +10,7 @@ import math
 import os
 import shutil
 import signal
+import subprocess
 import xmlrpc.client
 import tempfile
 import threading
@@ -239,6 +240,23 @@ class SlamGraphTest(unittest.TestCase):
         worst, n = self.pose_error(since_s=t_kill + 3.0)
         self.assertGreater(n, 10)
         self.assertLess(worst, 0.1)
+
+    def test_z_bad_graph_parameters_stop_the_node_naming_them(self):  # after the bag test
+        cases = [
+            (['_backend:=bogus'], "'backend'"),
+            (['_backend:=graph', '_graph/loop_min_score:=0.0'], 'graph/loop_min_score'),
+            (['_backend:=graph', '_graph/matcher_coarse_factor:=0'], 'graph/matcher_coarse_factor'),
+            (['_backend:=graph', '_graph/loop_max_candidates:=-1'], 'graph/loop_max_candidates'),
+            (['_graph/typo_key:=3'], '/bad_graph_slam/graph/typo_key'),
+        ]
+        for args, expected in cases:
+            proc = subprocess.run(['rosrun', 'mbot_slam', 'mbot_slam', '__name:=bad_graph_slam'] +
+                                  args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                  universal_newlines=True, timeout=30)
+            if rospy.has_param('/bad_graph_slam'):
+                rospy.delete_param('/bad_graph_slam')
+            self.assertEqual(proc.returncode, 1, '%s: %s' % (args, proc.stdout))
+            self.assertIn(expected, proc.stdout, args)
 
 
 if __name__ == '__main__':
