@@ -62,6 +62,9 @@ if(CATKIN_ENABLE_TESTING)
   # The node with backend:=graph on the maze bag: /slam/graph markers with loop closures, the
   # back end's /map, static_map and save_map, the corrected pose, an /initialpose fold.
   add_rostest(test/slam_graph.test DEPENDENCIES mbot_slam)
+  # The same on the raw MIT-CSAIL log at 8x: real loop closures at building scale (skipped
+  # without ../shared/datasets; about 65 s).
+  add_rostest(test/slam_graph_csail.test DEPENDENCIES mbot_slam)
   # A real log: Freiburg 079 with noisy odometry (skipped without ../shared/datasets).
   add_rostest(test/freiburg.test DEPENDENCIES slam_offline)
   # map_server and map_saver on the maze world: /map, /map_metadata, static_map, saved files
