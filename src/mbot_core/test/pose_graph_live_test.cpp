@@ -168,6 +168,17 @@ TEST(LiveGraph, AnOdometryBreakKeepsTheGraphGoing) {
   }
   const std::vector<Pose2D> kf = s.view().keyframes;
   ASSERT_GT(kf.size(), 40u);
+  // The keyframe spanning the break gets no odometry (its motion since the one before is the
+  // restart's jump); the ones before and after do.
+  const std::vector<Keyframe>& k = s.backend().keyframes();
+  int without = 0;
+  for (size_t i = 0; i < k.size(); ++i) {
+    if (!k[i].has_odom) {
+      ++without;
+      EXPECT_NEAR(k[i].stamp_s, 0.1 * 30, 1e-9);
+    }
+  }
+  EXPECT_EQ(without, 1);
   // The jump of the odometry reaches no keyframe.
   for (size_t i = 1; i < kf.size(); ++i) {
     EXPECT_LT(std::hypot(kf[i].x - kf[i - 1].x, kf[i].y - kf[i - 1].y), 0.5) << i;
