@@ -29,6 +29,7 @@
 #include <tf2/LinearMath/Quaternion.h>
 #include <tf2/exceptions.h>
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -729,12 +730,23 @@ void SlamNode::publishGraph(const GraphOutput& out) {
     return q;
   };
   const std::vector<Pose2D>& kf = out.view.keyframes;
+  // Sizes grow with the graph's extent: a building's graph stays visible zoomed out to it
+  // (1.5 cm lines on the MBot's worlds, up to 25 cm on 75 m and more; closures twice as wide
+  // as the keyframes, drawn last).
+  double min_x = 0.0, max_x = 0.0, min_y = 0.0, max_y = 0.0;
+  for (size_t i = 0; i < kf.size(); ++i) {
+    min_x = i ? std::min(min_x, kf[i].x) : kf[i].x;
+    max_x = i ? std::max(max_x, kf[i].x) : kf[i].x;
+    min_y = i ? std::min(min_y, kf[i].y) : kf[i].y;
+    max_y = i ? std::max(max_y, kf[i].y) : kf[i].y;
+  }
+  const double line_m = std::clamp(std::max(max_x - min_x, max_y - min_y) / 300.0, 0.015, 0.25);
   visualization_msgs::Marker nodes =
-      marker("keyframes", visualization_msgs::Marker::SPHERE_LIST, 0.05, 0.1f, 0.4f, 1.0f);
+      marker("keyframes", visualization_msgs::Marker::SPHERE_LIST, 2.0 * line_m, 0.1f, 0.4f, 1.0f);
   visualization_msgs::Marker edges =
-      marker("edges", visualization_msgs::Marker::LINE_LIST, 0.015, 0.2f, 0.8f, 0.2f);
-  visualization_msgs::Marker loops =
-      marker("loop_closures", visualization_msgs::Marker::LINE_LIST, 0.03, 1.0f, 0.1f, 0.8f);
+      marker("edges", visualization_msgs::Marker::LINE_LIST, line_m, 0.2f, 0.8f, 0.2f);
+  visualization_msgs::Marker loops = marker("loop_closures", visualization_msgs::Marker::LINE_LIST,
+                                            4.0 * line_m, 1.0f, 0.1f, 0.8f);
   for (size_t i = 0; i < kf.size(); ++i) {
     nodes.points.push_back(point(kf[i]));
     if (i > 0) {
