@@ -133,7 +133,14 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const SlamNodeOption
   graph_ = std::make_unique<mbot::slam::AsyncLiveGraph>(g);  // options validated in finalize()
 }
 
-Pose2D SlamNode::correction() const { return graph_ ? graph_->correction() : Pose2D{}; }
+Pose2D SlamNode::correction() const {
+  if (!graph_) return Pose2D{};
+  const Pose2D c = graph_->correction();
+  // Never a non-finite map -> odom: the last finite correction stays (Ceres gives finite poses;
+  // this is the guard, not a path).
+  if (std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.theta)) last_correction_ = c;
+  return last_correction_;
+}
 
 bool SlamNode::start(std::string* error) {
   if (options_.slam.mode == mbot::slam::SlamMode::kLocalization) {

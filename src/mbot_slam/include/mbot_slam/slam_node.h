@@ -106,6 +106,7 @@ class SlamNode {
   std::unique_ptr<mbot::slam::AsyncLiveGraph> graph_;
   ros::Publisher graph_pub_;
   std::shared_ptr<const GraphOutput> graph_output_;  // the one on /map (this generation)
+  mutable mbot::geometry::Pose2D last_correction_;   // correction(): the last finite one
   bool graph_odom_break_ = false;                    // an odometry rebase since the last feed
   bool global_after_fold_ = false;                   // ~global_localization after a fold
   uint64_t graph_drops_logged_ = 0;
