@@ -172,6 +172,11 @@ bool SlamNode::start(std::string* error) {
       [this](SlamConfig& config, uint32_t level) { onReconfigure(config, level); });
   setUpState();
   timer_ = nh_.createTimer(ros::Duration(0.02), &SlamNode::onTimer, this);
+  if (graph_) {
+    // The back end's results also when the ROS clock stands (a bag paused or at its end).
+    graph_timer_ = nh_.createWallTimer(ros::WallDuration(0.05),
+                                       [this](const ros::WallTimerEvent&) { publishMap(false); });
+  }
   publishMap(true);
   ROS_INFO("mbot_slam: mode %s, sensor model %s, %d particles, frames %s -> %s -> %s, back end %s",
            options_.mode.c_str(), options_.sensor_model.c_str(), options_.slam.filter.num_particles,

@@ -2,7 +2,8 @@
 """mbot_slam with backend:=graph on the raw MIT-CSAIL log (slam_graph_csail.test): the log is
 converted with carmen_to_bag.py and played at 8x; the live back end closes loops (at least one
 loop closure on /slam/graph), its map spans the building, /slam/pose stays finite and no scan is
-dropped from the back end's queue. Prints the back end's own timing line (per scan, per
+dropped from the back end's queue (graph/queue_size holds the whole log: the worker may lag on a
+loaded machine, and catches up after the bag). Prints the back end's own timing line (per scan, per
 optimising scan, the queue). Skips when the dataset is absent."""
 import math
 import os
@@ -72,7 +73,17 @@ class SlamGraphCsailTest(unittest.TestCase):
                                   stderr=subprocess.STDOUT, universal_newlines=True, timeout=120)
             self.assertEqual(play.returncode, 0, play.stdout)
             wall = time.time() - start
-            time.sleep(1.0)
+
+            # The back end catches up after the bag (its results come on the wall clock).
+            def settled():
+                with lock:
+                    n = len(graphs)
+                time.sleep(5.0)
+                with lock:
+                    return len(graphs) == n
+            deadline = time.time() + 40
+            while not settled() and time.time() < deadline:
+                pass
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
         with lock:

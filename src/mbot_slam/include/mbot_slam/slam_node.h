@@ -105,6 +105,7 @@ class SlamNode {
   std::unique_ptr<StateWriter> state_writer_;
   std::unique_ptr<mbot::slam::AsyncLiveGraph> graph_;
   ros::Publisher graph_pub_;
+  ros::WallTimer graph_timer_;
   std::shared_ptr<const GraphOutput> graph_output_;  // the one on /map (this generation)
   mutable mbot::geometry::Pose2D last_correction_;   // correction(): the last finite one
   bool graph_odom_break_ = false;                    // an odometry rebase since the last feed
