@@ -1,17 +1,22 @@
 // Moving AI benchmark runner: solves every scenario of every map in pure-grid mode
 // (AStarOptions::pureGrid(): 8-connected, no corner cutting, octile cost) and checks each cost
 // against the .scen file's optimal length (relative tolerance 1e-5 of max(1, optimal): the
-// files print ~6 significant digits).
+// files print ~6 significant digits). A scenario of optimal length 0 with start != goal is an
+// unreachable pair (the dao set has 173): it passes when the planner says kUnreachable
+// (checkMovingAiResult()).
 //
 //   movingai_runner [--every N] [PATH ...]
 //
 // PATH is a folder (searched recursively for *.map files with a <map>.scen beside them) or a
-// .map file; without one, <workspace>/../shared/datasets/movingai (the folder the Moving AI
-// gtest uses, found from this source file's location). --every N solves scenarios 0, N, 2N...
-// of each file. Prints one row per map: scenarios in the file and solved, failures, the
-// obstacle distance grid build and AStarPlanner::setGrid() times (ms, once per map), and the
-// median and maximum of the planning time (us, std::chrono::steady_clock around plan() only)
-// and of the nodes expanded, and the summed planning time (s).
+// .map file; without one, $MBOT_DATASETS/movingai or else <workspace>/../shared/datasets/movingai
+// (the folder the Moving AI gtest uses, found from this source file's location). --every N
+// solves scenarios 0, N, 2N... of each file. Prints one row per map: scenarios in the file and
+// solved, how many of those were expected unreachable, failures, the obstacle distance grid
+// build and AStarPlanner::setGrid() times (ms, once per map), the mean, median and maximum
+// planning time (us of this thread's CPU time, CLOCK_THREAD_CPUTIME_ID, around plan() only, so
+// other processes on a loaded machine do not count), the median and mean nodes expanded, the
+// planning time per expansion (ns: summed time / summed expansions, a number comparable with
+// other planners' per-expansion costs), and the summed planning time (s).
 //
 // Exit code: 0 when every scenario was solved optimally, 1 when one was not or a map or
 // scenario file could not be read, 2 on a usage error.
@@ -20,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -43,11 +49,19 @@ using Clock = std::chrono::steady_clock;
 constexpr double kRelativeTolerance = 1e-5;
 constexpr int kFailuresShown = 5;
 
-// .../src/mbot_core/tools/this.cpp -> .../../shared/datasets/movingai.
+// $MBOT_DATASETS/movingai, else .../src/mbot_core/tools/this.cpp ->
+// .../../shared/datasets/movingai.
 fs::path defaultDatasetDir() {
   fs::path p = fs::path(__FILE__);
   for (int up = 0; up < 4; ++up) p = p.parent_path();
-  return (p / ".." / "shared" / "datasets" / "movingai").lexically_normal();
+  return fs::path(mbot::planning::movingAiDatasetDir(p.string())).lexically_normal();
+}
+
+// This thread's CPU time (s).
+double threadCpuS() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 struct MapJob {
@@ -113,7 +127,8 @@ bool collect(const fs::path& path, std::vector<MapJob>* jobs) {
 
 struct MapRow {
   size_t in_file = 0;
-  int solved = 0;  // scenarios run
+  int solved = 0;       // scenarios run
+  int unreachable = 0;  // of those, expected unreachable (isUnreachableScenario())
   int failures = 0;
   double dist_ms = 0.0;
   double set_grid_ms = 0.0;
@@ -150,22 +165,18 @@ bool runMap(const MapJob& job, int every, MapRow* row) {
 
   for (size_t i = 0; i < scen.size(); i += static_cast<size_t>(every)) {
     const MovingAiScenario& s = scen[i];
-    t0 = Clock::now();
+    const double c0 = threadCpuS();
     const PlanResult r = planner.plan(s.start, s.goal);
-    const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+    const double us = (threadCpuS() - c0) * 1e6;
     ++row->solved;
+    if (mbot::planning::isUnreachableScenario(s)) ++row->unreachable;
     row->plan_us.push_back(us);
     row->expanded.push_back(r.nodes_expanded);
-    const bool optimal = r.ok() && std::abs(r.cost - s.optimal_length) <=
-                                       kRelativeTolerance * std::max(1.0, s.optimal_length);
-    if (optimal) continue;
+    const std::string problem = mbot::planning::checkMovingAiResult(s, r, kRelativeTolerance);
+    if (problem.empty()) continue;
     if (++row->failures <= kFailuresShown) {
-      std::fprintf(stderr,
-                   "%s: scenario %zu (%d, %d) -> (%d, %d): %s, cost %.6f, "
-                   "optimal %.6f%s%s\n",
-                   job.label.c_str(), i, s.start.col, s.start.row, s.goal.col, s.goal.row,
-                   mbot::planning::toString(r.status), r.cost, s.optimal_length,
-                   r.message.empty() ? "" : ": ", r.message.c_str());
+      std::fprintf(stderr, "%s: scenario %zu (%d, %d) -> (%d, %d): %s\n", job.label.c_str(), i,
+                   s.start.col, s.start.row, s.goal.col, s.goal.row, problem.c_str());
     }
   }
   return true;
@@ -214,11 +225,14 @@ int main(int argc, char** argv) {
       "Moving AI, pure-grid A* (8-connected, no corner cutting), cost == optimal within "
       "%g relative; %s\n",
       kRelativeTolerance, which.c_str());
-  std::printf("%-22s %6s %6s %5s %8s %8s %9s %9s %9s %9s %8s\n", "map", "scen", "solved", "fail",
-              "dist_ms", "setg_ms", "med_us", "max_us", "med_exp", "max_exp", "total_s");
+  std::printf("%-22s %6s %6s %7s %5s %8s %8s %9s %9s %9s %9s %9s %7s %8s\n", "map", "scen",
+              "solved", "unreach", "fail", "dist_ms", "setg_ms", "mean_us", "med_us", "max_us",
+              "med_exp", "mean_exp", "ns_exp", "total_s");
   int total_solved = 0;
+  int total_unreachable = 0;
   int total_failures = 0;
   double total_s = 0.0;
+  double total_expanded = 0.0;
   for (const MapJob& job : jobs) {
     MapRow row;
     if (!runMap(job, every, &row)) {
@@ -228,22 +242,29 @@ int main(int argc, char** argv) {
     }
     double sum_us = 0.0;
     for (double us : row.plan_us) sum_us += us;
+    double sum_exp = 0.0;
+    for (double e : row.expanded) sum_exp += e;
     const double max_us =
         row.plan_us.empty() ? 0.0 : *std::max_element(row.plan_us.begin(), row.plan_us.end());
-    const double max_exp =
-        row.expanded.empty() ? 0.0 : *std::max_element(row.expanded.begin(), row.expanded.end());
-    std::printf("%-22s %6zu %6d %5d %8.1f %8.1f %9.1f %9.1f %9.0f %9.0f %8.2f\n", job.label.c_str(),
-                row.in_file, row.solved, row.failures, row.dist_ms, row.set_grid_ms,
-                median(row.plan_us), max_us, median(row.expanded), max_exp, sum_us * 1e-6);
+    const double count = std::max<double>(1.0, row.plan_us.size());
+    std::printf("%-22s %6zu %6d %7d %5d %8.1f %8.1f %9.1f %9.1f %9.1f %9.0f %9.0f %7.1f %8.2f\n",
+                job.label.c_str(), row.in_file, row.solved, row.unreachable, row.failures,
+                row.dist_ms, row.set_grid_ms, sum_us / count, median(row.plan_us), max_us,
+                median(row.expanded), sum_exp / count, sum_exp > 0 ? 1e3 * sum_us / sum_exp : 0.0,
+                sum_us * 1e-6);
     std::fflush(stdout);
     total_solved += row.solved;
+    total_unreachable += row.unreachable;
     total_failures += row.failures;
     total_s += sum_us * 1e-6;
+    total_expanded += sum_exp;
     if (row.failures > 0) all_ok = false;
   }
-  std::printf("%-22s %6s %6d %5d %8s %8s %9s %9s %9s %9s %8.2f\n", "total", "", total_solved,
-              total_failures, "", "", "", "", "", "", total_s);
-  std::printf("%s\n", all_ok ? "OK: every scenario solved optimally"
-                             : "FAILED: see the messages above (stderr)");
+  std::printf("%-22s %6s %6d %7d %5d %8s %8s %9s %9s %9s %9s %9s %7.1f %8.2f\n", "total", "",
+              total_solved, total_unreachable, total_failures, "", "", "", "", "", "", "",
+              total_expanded > 0 ? 1e9 * total_s / total_expanded : 0.0, total_s);
+  std::printf("%s\n", all_ok
+                          ? "OK: every scenario solved optimally (or found unreachable as expected)"
+                          : "FAILED: see the messages above (stderr)");
   return all_ok ? 0 : 1;
 }

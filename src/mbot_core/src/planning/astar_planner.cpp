@@ -15,15 +15,6 @@ constexpr double kSqrt2 = 1.41421356237309504880;
 constexpr int kDc[8] = {1, 0, -1, 0, 1, -1, -1, 1};
 constexpr int kDr[8] = {0, 1, 0, -1, 1, 1, -1, -1};
 
-// Octile distance in cells.
-double octile(int dc, int dr) {
-  const int a = std::abs(dc);
-  const int b = std::abs(dr);
-  const int lo = std::min(a, b);
-  const int hi = std::max(a, b);
-  return (hi - lo) + kSqrt2 * lo;
-}
-
 std::string cellText(const Cell& c) {
   return "(" + std::to_string(c.col) + ", " + std::to_string(c.row) + ")";
 }
@@ -99,8 +90,9 @@ void AStarPlanner::setGrid(const ObstacleDistanceGrid& grid) {
   penalty_.resize(n);
   const double clear = options_.min_clearance_m;
   const double band = options_.cost_band_m;
-  const bool use_band = band > 0.0 && options_.cost_weight > 0.0;
+  const bool band_option = band > 0.0 && options_.cost_weight > 0.0;
   float min_penalty = 1e31f;
+  float max_penalty = 0.0f;
   for (int row = 0; row < height_; ++row) {
     for (int col = 0; col < width_; ++col) {
       const size_t i = static_cast<size_t>(row) * width_ + col;
@@ -110,31 +102,53 @@ void AStarPlanner::setGrid(const ObstacleDistanceGrid& grid) {
       }
       const double excess = grid.distanceM(col, row) - clear;  // >= -1e-6
       double p = 0.0;
-      if (use_band && excess < band) {
+      if (band_option && excess < band) {
         const double x = std::min(1.0, (band - std::max(0.0, excess)) / band);
         p = options_.cost_weight * std::pow(x, options_.cost_exponent);
       }
       penalty_[i] = static_cast<float>(p);
       min_penalty = std::min(min_penalty, penalty_[i]);
+      max_penalty = std::max(max_penalty, penalty_[i]);
     }
   }
-  // Every move costs at least its length times (1 + the smallest penalty of the map): scaling
-  // the octile heuristic by it keeps it admissible and consistent, and much tighter where all
-  // corridors lie inside the cost band (a maze of narrow corridors).
-  heuristic_per_cell_m_ = resolution_m_ * (1.0 + (min_penalty < 1e30f ? min_penalty : 0.0f));
+  if (min_penalty > 1e30f) min_penalty = 0.0f;
+  use_band_ = max_penalty > 0.0f;
+
+  // Units: 2^unit_shift_ per straight move, as fine as q = half penalty * 2^shift fits 31
+  // bits and the dearest conceivable path (every cell, each by the dearest diagonal) 62 bits.
+  const double max_half = 0.5 * static_cast<double>(max_penalty);
+  const double worst_path =
+      static_cast<double>(std::max<size_t>(n, 1)) * 1.5 * (1.0 + 2 * max_half);
+  unit_shift_ = 24;
+  while (unit_shift_ > 0 && (std::ldexp(max_half, unit_shift_) >= 2147483647.0 ||
+                             std::ldexp(worst_path, unit_shift_) >= 4.6e18)) {
+    --unit_shift_;
+  }
+  straight_units_ = uint64_t{1} << unit_shift_;
+  diag_units_ = static_cast<uint64_t>(std::llround(std::ldexp(kSqrt2, unit_shift_)));
+  auto quantise = [this](float penalty) {
+    return static_cast<uint32_t>(std::llround(std::ldexp(0.5 * penalty, unit_shift_)));
+  };
+  // The cheapest moves of the map bound every move from below: the heuristic, exactly
+  // consistent in these integers (octile over costs h_straight_ <= h_diag_ <= 2 h_straight_).
+  const uint64_t q_min = quantise(min_penalty);
+  h_straight_ = straight_units_ + 2 * q_min;
+  h_diag_ = diag_units_ + ((2 * q_min * diag_units_) >> unit_shift_);
+
   if (nodes_.size() != n) {  // a new size invalidates every stamp
-    nodes_.assign(n, Node{0.0, -1, 0, 0.0f, 0});
+    nodes_.assign(n, Node{0, 0, 0});
     search_id_ = 0;
   }
+  moves_.assign(n, 0);
+  parent_move_.assign(n, 0);
   auto passable = [this](int col, int row) {
     return col >= 0 && row >= 0 && col < width_ && row < height_ &&
            penalty_[static_cast<size_t>(row) * width_ + col] >= 0.0f;
   };
   for (int row = 0; row < height_; ++row) {
     for (int col = 0; col < width_; ++col) {
-      Node& node = nodes_[static_cast<size_t>(row) * width_ + col];
-      node.moves = 0;
-      node.half_penalty = 0.5f * penalty_[static_cast<size_t>(row) * width_ + col];
+      const size_t i = static_cast<size_t>(row) * width_ + col;
+      nodes_[i].q = penalty_[i] > 0.0f ? quantise(penalty_[i]) : 0u;
       if (!passable(col, row)) continue;
       uint8_t m = 0;
       for (int k = 0; k < 4; ++k) {
@@ -145,7 +159,7 @@ void AStarPlanner::setGrid(const ObstacleDistanceGrid& grid) {
         const bool sides = (m >> a & 1u) && (m >> ((a + 1) % 4) & 1u);
         if (sides && passable(col + kDc[k], row + kDr[k])) m |= static_cast<uint8_t>(1u << k);
       }
-      node.moves = m;
+      moves_[i] = m;
     }
   }
 }
@@ -193,32 +207,9 @@ PlanResult AStarPlanner::plan(const WorldPoint& start, const WorldPoint& goal) {
   return plan(s, g);
 }
 
-PlanResult AStarPlanner::plan(const Cell& start, const Cell& goal) {
-  auto inside = [this](const Cell& c) {
-    return c.col >= 0 && c.row >= 0 && c.col < width_ && c.row < height_;
-  };
-  const std::string size_text = std::to_string(width_) + " x " + std::to_string(height_);
-  if (!inside(start)) {
-    return fail(PlanStatus::kStartOffMap,
-                "start cell " + cellText(start) + " is off the " + size_text + " map");
-  }
-  if (!inside(goal)) {
-    return fail(PlanStatus::kGoalOffMap,
-                "goal cell " + cellText(goal) + " is off the " + size_text + " map");
-  }
-  const int32_t start_i = start.row * width_ + start.col;
-  const int32_t goal_i = goal.row * width_ + goal.col;
-  const std::string clear_text =
-      " (an obstacle or closer than min_clearance_m " + numText(options_.min_clearance_m) + ")";
-  if (penalty_[start_i] < 0.0f) {
-    return fail(PlanStatus::kStartInObstacle,
-                "start cell " + cellText(start) + " is impassable" + clear_text);
-  }
-  if (penalty_[goal_i] < 0.0f) {
-    return fail(PlanStatus::kGoalInObstacle,
-                "goal cell " + cellText(goal) + " is impassable" + clear_text);
-  }
-
+template <bool kBand>
+void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goal_row,
+                          int* expanded_out, bool* found, bool* timed_out) {
   // New search: bump the stamp; on wrap-around clear them once.
   if (++search_id_ >= 0x7fffffffu) {
     for (Node& n : nodes_) n.stamp = 0;
@@ -226,62 +217,126 @@ PlanResult AStarPlanner::plan(const Cell& start, const Cell& goal) {
   }
   const uint32_t open_stamp = 2 * search_id_;
   const uint32_t closed_stamp = open_stamp + 1;
-  const double res = resolution_m_;
-  // Heap order: lowest f first, ties to the larger g (deeper nodes, fewer expansions).
-  auto worse = [](const OpenEntry& a, const OpenEntry& b) {
-    return a.f > b.f || (a.f == b.f && a.g < b.g);
+  const uint64_t hs = h_straight_;
+  const uint64_t hd_minus_hs = h_diag_ - h_straight_;
+  auto heuristic = [=](int col, int row) {
+    const uint64_t dc = static_cast<uint64_t>(std::abs(col - goal_col));
+    const uint64_t dr = static_cast<uint64_t>(std::abs(row - goal_row));
+    return std::max(dc, dr) * hs + std::min(dc, dr) * hd_minus_hs;
   };
-  open_.clear();
-  nodes_[start_i].g = 0.0;
-  nodes_[start_i].parent = -1;
-  nodes_[start_i].stamp = open_stamp;
-  const double hs = heuristic_per_cell_m_;
-  open_.push_back({octile(start.col - goal.col, start.row - goal.row) * hs, 0.0f, start_i});
+  for (auto& b : bucket_) b.clear();
+  nonempty_ = 0;
+  last_ = 0;
+  auto push = [this](uint64_t key, int32_t index) {
+    key = std::max(key, last_);  // never needed with a consistent heuristic: a safeguard
+    const uint64_t x = key ^ last_;
+    const int b = x == 0 ? 0 : 64 - __builtin_clzll(x);
+    bucket_[b].push_back({key, index});
+    if (b > 0) nonempty_ |= uint64_t{1} << (b - 1);
+  };
 
+  Node* const nodes = nodes_.data();
+  const uint8_t* const moves = moves_.data();
+  uint8_t* const parent_move = parent_move_.data();
   int32_t offset[8];
   for (int k = 0; k < 8; ++k) offset[k] = kDr[k] * width_ + kDc[k];
-  const double step[2] = {res, kSqrt2 * res};
+  const uint64_t step[2] = {straight_units_, diag_units_};
+  const int shift = unit_shift_;
+  const int max_expansions = options_.max_expansions;
+
+  nodes[start_i].g = 0;
+  nodes[start_i].stamp = open_stamp;
+  parent_move[start_i] = 8;  // none
+  push(heuristic(start_i % width_, start_i / width_), start_i);
 
   int expanded = 0;
-  bool found = false;
-  bool timed_out = false;
-  while (!open_.empty()) {
-    std::pop_heap(open_.begin(), open_.end(), worse);
-    const OpenEntry e = open_.back();
-    open_.pop_back();
-    const int32_t i = e.index;
-    Node& node = nodes_[i];
-    if (node.stamp == closed_stamp) continue;  // stale entry (see OpenEntry)
+  std::vector<OpenEntry>& zero = bucket_[0];
+  for (;;) {
+    if (zero.empty()) {
+      if (nonempty_ == 0) break;
+      std::vector<OpenEntry>& src = bucket_[__builtin_ctzll(nonempty_) + 1];
+      nonempty_ &= nonempty_ - 1;
+      uint64_t lo = src.front().key;
+      for (const OpenEntry& e : src) lo = std::min(lo, e.key);
+      last_ = lo;
+      for (const OpenEntry& e : src) push(e.key, e.index);
+      src.clear();
+    }
+    const int32_t i = zero.back().index;
+    zero.pop_back();
+    Node& node = nodes[i];
+    if (node.stamp == closed_stamp) continue;  // stale entry
     if (i == goal_i) {
-      found = true;
+      *found = true;
       break;
     }
-    if (options_.max_expansions > 0 && expanded >= options_.max_expansions) {
-      timed_out = true;
+    if (max_expansions > 0 && expanded >= max_expansions) {
+      *timed_out = true;
       break;
     }
     node.stamp = closed_stamp;
     ++expanded;
     const int col = i % width_;
     const int row = i / width_;
-    const double g_i = node.g;
-    const double half_pen_i = node.half_penalty;
-    for (unsigned m = node.moves; m != 0; m &= m - 1) {
+    const uint64_t g_i = node.g;
+    const uint64_t q_i = node.q;
+    for (unsigned m = moves[i]; m != 0; m &= m - 1) {
       const int k = __builtin_ctz(m);
       const int32_t j = i + offset[k];
-      Node& next = nodes_[j];
+      Node& next = nodes[j];
       if (next.stamp == closed_stamp) continue;
-      const bool fresh = next.stamp != open_stamp;
-      const double ng = g_i + step[k >= 4] * (1.0 + half_pen_i + next.half_penalty);
-      if (fresh || ng < next.g) {
+      uint64_t cost = step[k >= 4];
+      if (kBand) {
+        const uint64_t q = q_i + next.q;
+        cost += k >= 4 ? (q * diag_units_) >> shift : q;
+      }
+      const uint64_t ng = g_i + cost;
+      if (next.stamp != open_stamp || ng < next.g) {
         next.g = ng;
-        next.parent = i;
         next.stamp = open_stamp;
-        const double h = octile(col + kDc[k] - goal.col, row + kDr[k] - goal.row) * hs;
-        open_.push_back({ng + h, static_cast<float>(ng), j});
-        std::push_heap(open_.begin(), open_.end(), worse);
+        parent_move[j] = static_cast<uint8_t>(k);
+        push(ng + heuristic(col + kDc[k], row + kDr[k]), j);
       }
     }
+  }
+  *expanded_out = expanded;
+}
+
+PlanResult AStarPlanner::plan(const Cell& start, const Cell& goal) {
+  auto inside = [this](const Cell& c) {
+    return c.col >= 0 && c.row >= 0 && c.col < width_ && c.row < height_;
+  };
+  auto size_text = [this] { return std::to_string(width_) + " x " + std::to_string(height_); };
+  if (!inside(start)) {
+    return fail(PlanStatus::kStartOffMap,
+                "start cell " + cellText(start) + " is off the " + size_text() + " map");
+  }
+  if (!inside(goal)) {
+    return fail(PlanStatus::kGoalOffMap,
+                "goal cell " + cellText(goal) + " is off the " + size_text() + " map");
+  }
+  const int32_t start_i = start.row * width_ + start.col;
+  const int32_t goal_i = goal.row * width_ + goal.col;
+  auto clear_text = [this] {
+    return " (an obstacle or closer than min_clearance_m " + numText(options_.min_clearance_m) +
+           ")";
+  };
+  if (penalty_[start_i] < 0.0f) {
+    return fail(PlanStatus::kStartInObstacle,
+                "start cell " + cellText(start) + " is impassable" + clear_text());
+  }
+  if (penalty_[goal_i] < 0.0f) {
+    return fail(PlanStatus::kGoalInObstacle,
+                "goal cell " + cellText(goal) + " is impassable" + clear_text());
+  }
+
+  int expanded = 0;
+  bool found = false;
+  bool timed_out = false;
+  if (use_band_) {
+    search<true>(start_i, goal_i, goal.col, goal.row, &expanded, &found, &timed_out);
+  } else {
+    search<false>(start_i, goal_i, goal.col, goal.row, &expanded, &found, &timed_out);
   }
 
   PlanResult r;
@@ -296,18 +351,29 @@ PlanResult AStarPlanner::plan(const Cell& start, const Cell& goal) {
     return r;
   }
   r.status = PlanStatus::kOk;
-  r.cost = nodes_[goal_i].g;
-  for (int32_t i = goal_i; i >= 0; i = nodes_[i].parent) {
+  int32_t offset[8];
+  for (int k = 0; k < 8; ++k) offset[k] = kDr[k] * width_ + kDc[k];
+  for (int32_t i = goal_i;;) {
     r.cells.push_back({i % width_, i / width_});
+    const int k = parent_move_[i];
+    if (i == start_i || k >= 8) break;
+    i -= offset[k];
   }
   std::reverse(r.cells.begin(), r.cells.end());
+  // Cost and length in double from the header formula (the search's integers only chose the
+  // path).
+  const double step[2] = {resolution_m_, kSqrt2 * resolution_m_};
   r.points.reserve(r.cells.size());
   for (size_t k = 0; k < r.cells.size(); ++k) {
     r.points.push_back(cellToWorld(r.cells[k]));
     if (k > 0) {
-      const bool diag =
-          r.cells[k].col != r.cells[k - 1].col && r.cells[k].row != r.cells[k - 1].row;
-      r.length_m += step[diag];
+      const Cell& a = r.cells[k - 1];
+      const Cell& b = r.cells[k];
+      const double s = step[a.col != b.col && a.row != b.row];
+      r.length_m += s;
+      const double pa = penalty_[static_cast<size_t>(a.row) * width_ + a.col];
+      const double pb = penalty_[static_cast<size_t>(b.row) * width_ + b.col];
+      r.cost += s * (1.0 + 0.5 * pa + 0.5 * pb);
     }
   }
   return r;

@@ -1,7 +1,10 @@
 #include "mbot_core/planning/movingai.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "mbot_core/mapping/map_io.h"
@@ -253,6 +256,33 @@ std::string checkScenariosFitMap(const std::vector<MovingAiScenario>& scenarios,
     }
   }
   return "";
+}
+
+bool isUnreachableScenario(const MovingAiScenario& scenario) {
+  return scenario.optimal_length == 0.0 && scenario.start != scenario.goal;
+}
+
+std::string checkMovingAiResult(const MovingAiScenario& scenario, const PlanResult& result,
+                                double relative_tolerance) {
+  char buf[160];
+  if (isUnreachableScenario(scenario)) {
+    if (result.status == PlanStatus::kUnreachable) return "";
+    std::snprintf(buf, sizeof(buf),
+                  "%s (cost %.6f), expected unreachable (optimal length 0, start != goal)",
+                  toString(result.status), result.cost);
+    return buf + std::string(result.message.empty() ? "" : ": ") + result.message;
+  }
+  const double tol = relative_tolerance * std::max(1.0, scenario.optimal_length);
+  if (result.ok() && std::abs(result.cost - scenario.optimal_length) <= tol) return "";
+  std::snprintf(buf, sizeof(buf), "%s, cost %.6f, optimal %.6f", toString(result.status),
+                result.cost, scenario.optimal_length);
+  return buf + std::string(result.message.empty() ? "" : ": ") + result.message;
+}
+
+std::string movingAiDatasetDir(const std::string& repository_root) {
+  const char* env = std::getenv("MBOT_DATASETS");
+  if (env != nullptr && env[0] != '\0') return std::string(env) + "/movingai";
+  return repository_root + "/../shared/datasets/movingai";
 }
 
 }  // namespace mbot::planning

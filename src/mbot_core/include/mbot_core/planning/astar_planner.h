@@ -18,6 +18,7 @@
 // the octile path length and the path is a shortest 8-connected path.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -115,14 +116,17 @@ class AStarPlanner {
   WorldPoint cellToWorld(const Cell& cell) const;
 
  private:
-  // 16 bytes. g only breaks ties between equal f (float is enough); a stale entry (its node
-  // reached again more cheaply) always pops after its node was closed, the heuristic being
-  // consistent, so no exact g is needed to detect it.
-  struct OpenEntry {
-    double f;
-    float g;
-    int32_t index;
-  };
+  // The search in fixed point: every cost is an integer number of "units", `unit_shift_`
+  // binary places below one cell of straight move (2^24 units unless the penalties are huge,
+  // see setGrid()). A straight move costs kStraight + q(a) + q(b), a diagonal kDiag +
+  // ((q(a) + q(b)) * kDiag >> unit_shift_), q = round(half penalty * 2^unit_shift_): each move
+  // within 1.5 units of its exact cost, so the path found is optimal within 1e-7 relative, and
+  // the octile heuristic in the same integers (scaled by the map's smallest move costs) is
+  // exactly consistent, which the monotone radix queue below needs. PlanResult::cost is the
+  // returned path's cost recomputed in double from the header formula.
+  template <bool kBand>
+  void search(int32_t start_i, int32_t goal_i, int goal_col, int goal_row, int* expanded,
+              bool* found, bool* timed_out);
 
   PlanResult fail(PlanStatus status, const std::string& message) const;
 
@@ -134,25 +138,43 @@ class AStarPlanner {
   double origin_y_m_ = 0.0;
   double cos_yaw_ = 1.0;
   double sin_yaw_ = 0.0;
-  // Heuristic per cell of octile distance (m): resolution * (1 + the map's smallest penalty).
-  double heuristic_per_cell_m_ = 1.0;
+  bool use_band_ = false;  // some passable cell has a penalty > 0
+  int unit_shift_ = 24;
+  uint64_t straight_units_ = 0;  // one straight move without penalty
+  uint64_t diag_units_ = 0;      // round(sqrt 2 * straight_units_)
+  // Heuristic per cell of octile distance: the cheapest straight and diagonal move of the map.
+  uint64_t h_straight_ = 0;
+  uint64_t h_diag_ = 0;
   // Per cell: the obstacle penalty (>= 0), or a negative value when impassable.
   std::vector<float> penalty_;
-  // Per cell: the grid's static data (moves: bit k set when move k of plan() leads to a
-  // passable in-map cell without cutting a corner, 0 for impassable cells, so the search needs
-  // no bounds checks; half the penalty) and the search state, valid only when stamp is
-  // 2 * search_id_ (open) or 2 * search_id_ + 1 (closed), so nothing is cleared per plan. One
-  // 24-byte struct per cell: a neighbour costs one cache line.
+  // Per cell: bit k set when move k leads to a passable in-map cell without cutting a corner
+  // (0 for impassable cells, so the search needs no bounds checks).
+  std::vector<uint8_t> moves_;
+  // Per cell: the move that reached it in the last search (parent = cell - offset of it).
+  std::vector<uint8_t> parent_move_;
+  // Per cell search state, 16 bytes: valid only when stamp is 2 * search_id_ (open) or
+  // 2 * search_id_ + 1 (closed), so nothing is cleared per plan; q is static (see above).
   struct Node {
-    double g;
-    int32_t parent;  // -1 for the start
+    uint64_t g;
     uint32_t stamp;
-    float half_penalty;
-    uint8_t moves;
+    uint32_t q;
   };
   std::vector<Node> nodes_;
   uint32_t search_id_ = 0;
-  std::vector<OpenEntry> open_;
+
+  // Monotone priority queue (radix heap, Ahuja et al. 1990) over 64-bit keys: an entry with key
+  // k sits in bucket 0 when k == last_, else in bucket 64 - clz(k ^ last_) (the highest bit
+  // where it differs from the last key popped). Popping empties bucket 0 last in, first out
+  // (ties go to the newest entry, i.e. the deeper node), then refills it from the lowest
+  // non-empty bucket. O(1) push, amortised O(log C) pop. Stale entries (a node reached again
+  // more cheaply) are dropped when popped: their node is closed by then.
+  struct OpenEntry {
+    uint64_t key;
+    int32_t index;
+  };
+  std::vector<OpenEntry> bucket_[65];
+  uint64_t nonempty_ = 0;  // bit b - 1 set when bucket b (1..64) is not empty
+  uint64_t last_ = 0;
 };
 
 }  // namespace mbot::planning

@@ -54,4 +54,20 @@ bool loadMovingAiScenarios(const std::string& path, std::vector<MovingAiScenario
 std::string checkScenariosFitMap(const std::vector<MovingAiScenario>& scenarios,
                                  const mapping::OccupancyMap& map);
 
+// A scenario whose optimal length is 0 although start != goal: the files' way of writing an
+// unreachable pair (the dao set has 173 of them). Such a scenario is answered correctly by
+// PlanStatus::kUnreachable, not by a path.
+bool isUnreachableScenario(const MovingAiScenario& scenario);
+
+// Empty when `result` answers `scenario` correctly, else why (status, cost, expected): an
+// unreachable scenario (above) must give kUnreachable; any other must give kOk with a cost
+// within relative_tolerance * max(1, optimal_length) of the optimal length (1e-5: the files
+// print ~6 significant digits).
+std::string checkMovingAiResult(const MovingAiScenario& scenario, const PlanResult& result,
+                                double relative_tolerance = 1e-5);
+
+// The Moving AI folder: $MBOT_DATASETS/movingai when MBOT_DATASETS is set, else
+// <repository>/../shared/datasets/movingai, with `repository_root` the repository's root.
+std::string movingAiDatasetDir(const std::string& repository_root);
+
 }  // namespace mbot::planning
