@@ -1,8 +1,13 @@
 // A* plan time (default options: clearance 0.1 m, cost band 0.15 m) on generated 10 m x 10 m
 // grids at 0.05 m (200 x 200 cells), corner to corner, and in pure-grid mode on the Moving AI
-// maze512-4-0 (when ../shared/datasets is present). Also the obstacle distance grid build.
+// maps (when $MBOT_DATASETS/movingai or ../shared/datasets/movingai is present): one query of
+// maze512-4-0 at 10 %, 50 % and 99.9 % of its (length-sorted) file, and BM_MovingAiSet, every
+// 20th scenario of a map per iteration. Counters: `expanded` (per query), `per_exp` (CPU time
+// per expansion) and `per_query` (CPU time per query) so the numbers compare with other
+// planners' per-expansion costs. Also the obstacle distance grid build.
 //
 //   planning_bench --benchmark_min_time=0.5
+//   planning_bench --benchmark_filter=MovingAiSet
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -154,6 +159,8 @@ void BM_PlanGrid(benchmark::State& state) {
   }
   state.SetLabel(kNames[which]);
   state.counters["expanded"] = r.nodes_expanded;
+  state.counters["per_exp"] = benchmark::Counter(
+      r.nodes_expanded, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["path_m"] = r.length_m;
   mbot::planning::PathSimplifierOptions so;
   state.counters["waypoints"] = mbot::planning::simplifyPath(r.cells, grid, so).size();
@@ -170,17 +177,21 @@ void BM_DistanceGrid(benchmark::State& state) {
 }
 BENCHMARK(BM_DistanceGrid)->Unit(benchmark::kMicrosecond);
 
-// Moving AI maze512-4-0 (pure-grid mode) from ../shared/datasets, beside the project root.
-bool loadMovingAi(OccupancyMap* map, std::vector<std::pair<Cell, Cell>>* scen, std::string* error) {
+// Moving AI map `rel` (e.g. "mazes/maze512-4-0.map") from $MBOT_DATASETS/movingai, else
+// ../shared/datasets/movingai beside the project root.
+bool loadMovingAi(const std::string& rel, OccupancyMap* map,
+                  std::vector<std::pair<Cell, Cell>>* scen, std::string* error) {
   std::string path = __FILE__;
   for (int up = 0; up < 4; ++up) path = path.substr(0, path.find_last_of('/'));
-  const std::string file = path + "/../shared/datasets/movingai/mazes/maze512-4-0.map";
+  const std::string file = mbot::planning::movingAiDatasetDir(path) + "/" + rel;
   std::vector<mbot::planning::MovingAiScenario> all;
   if (!mbot::planning::loadMovingAiMap(file, map, error) ||
       !mbot::planning::loadMovingAiScenarios(file + ".scen", &all, error)) {
     return false;
   }
-  for (const auto& s : all) scen->push_back({s.start, s.goal});
+  for (const auto& s : all) {
+    if (!mbot::planning::isUnreachableScenario(s)) scen->push_back({s.start, s.goal});
+  }
   if (scen->empty()) *error = file + ".scen: no scenarios";
   return !scen->empty();
 }
@@ -189,7 +200,7 @@ void BM_MovingAiMaze(benchmark::State& state) {
   OccupancyMap m;
   std::vector<std::pair<Cell, Cell>> scen;
   std::string error;
-  if (!loadMovingAi(&m, &scen, &error)) {
+  if (!loadMovingAi("mazes/maze512-4-0.map", &m, &scen, &error)) {
     state.SkipWithError(error.c_str());
     return;
   }
@@ -208,8 +219,51 @@ void BM_MovingAiMaze(benchmark::State& state) {
   state.counters["scenario"] = i;
   state.counters["expanded"] = r.nodes_expanded;
   state.counters["cost"] = r.cost;
+  state.counters["per_exp"] = benchmark::Counter(
+      r.nodes_expanded, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_MovingAiMaze)->Arg(100)->Arg(500)->Arg(999)->Unit(benchmark::kMillisecond);
+
+const char* kMovingAiMaps[] = {"mazes/maze512-1-0.map",     "mazes/maze512-4-0.map",
+                               "mazes/maze512-32-0.map",    "random/random512-10-0.map",
+                               "random/random512-25-0.map", "random/random512-40-0.map",
+                               "rooms/8room_000.map",       "rooms/16room_000.map",
+                               "rooms/32room_000.map",      "rooms/64room_000.map"};
+
+// Every 20th scenario of one Moving AI map per iteration (pure-grid mode).
+void BM_MovingAiSet(benchmark::State& state) {
+  const char* rel = kMovingAiMaps[state.range(0)];
+  OccupancyMap m;
+  std::vector<std::pair<Cell, Cell>> all;
+  std::string error;
+  if (!loadMovingAi(rel, &m, &all, &error)) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  std::vector<std::pair<Cell, Cell>> scen;
+  for (size_t i = 0; i < all.size(); i += 20) scen.push_back(all[i]);
+  mbot::planning::ObstacleDistanceOptions dopt;
+  dopt.max_distance_m = 1.0;
+  const ObstacleDistanceGrid grid(m, dopt);
+  AStarPlanner planner(AStarOptions::pureGrid());
+  planner.setGrid(grid);
+  double expanded = 0.0;
+  for (const auto& q : scen) expanded += planner.plan(q.first, q.second).nodes_expanded;
+  for (auto _ : state) {
+    for (const auto& q : scen) {
+      PlanResult r = planner.plan(q.first, q.second);
+      benchmark::DoNotOptimize(r.cells.data());
+    }
+  }
+  state.SetLabel(rel);
+  state.counters["queries"] = scen.size();
+  state.counters["per_exp"] = benchmark::Counter(
+      expanded, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_query"] =
+      benchmark::Counter(static_cast<double>(scen.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_MovingAiSet)->DenseRange(0, 9)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

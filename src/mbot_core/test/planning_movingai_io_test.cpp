@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "mbot_core/planning/astar_planner.h"
 #include "mbot_core/planning/movingai.h"
+#include "mbot_core/planning/obstacle_distance_grid.h"
 
 namespace mbot::planning {
 namespace {
@@ -137,6 +139,54 @@ TEST(PlanningMovingAiIo, Scenarios) {
   EXPECT_EQ(checkScenariosFitMap(scen, map), "");
   map.width = 5;
   EXPECT_EQ(checkScenariosFitMap(scen, map), "scenario 0 is for a 4 x 3 map, the map is 5 x 3");
+}
+
+// The Moving AI sets write an unreachable pair as optimal length 0 with start != goal (173 in
+// the dao set): the right answer is kUnreachable, and any path (or any other status) is wrong.
+TEST(PlanningMovingAiIo, ZeroLengthScenarioWithDistinctEndsExpectsUnreachable) {
+  // 5 x 1: ". . @ . ." : cells 0-1 and 3-4 are separate components.
+  const char map_text[] = "type octile\nheight 1\nwidth 5\nmap\n..@..\n";
+  const char scen_text[] =
+      "version 1\n"
+      "0\tt.map\t5\t1\t0\t0\t4\t0\t0\n"   // unreachable pair, length 0
+      "0\tt.map\t5\t1\t1\t0\t1\t0\t0\n"   // start == goal, length 0: a real 0
+      "0\tt.map\t5\t1\t3\t0\t4\t0\t1\n";  // ordinary, length 1
+  OccupancyMap map;
+  std::vector<MovingAiScenario> scen;
+  std::string error;
+  ASSERT_TRUE(parseMovingAiMap(map_text, "t.map", &map, &error)) << error;
+  ASSERT_TRUE(parseMovingAiScenarios(scen_text, "t.scen", &scen, &error)) << error;
+  ASSERT_EQ(scen.size(), 3u);
+  EXPECT_TRUE(isUnreachableScenario(scen[0]));
+  EXPECT_FALSE(isUnreachableScenario(scen[1]));
+  EXPECT_FALSE(isUnreachableScenario(scen[2]));
+
+  ObstacleDistanceOptions dopt;
+  dopt.max_distance_m = 1.0;
+  const ObstacleDistanceGrid grid(map, dopt);
+  AStarPlanner planner(AStarOptions::pureGrid());
+  planner.setGrid(grid);
+  const PlanResult r0 = planner.plan(scen[0].start, scen[0].goal);
+  EXPECT_EQ(r0.status, PlanStatus::kUnreachable);
+  EXPECT_EQ(checkMovingAiResult(scen[0], r0), "");
+  const PlanResult r1 = planner.plan(scen[1].start, scen[1].goal);
+  EXPECT_EQ(checkMovingAiResult(scen[1], r1), "");
+  const PlanResult r2 = planner.plan(scen[2].start, scen[2].goal);
+  EXPECT_EQ(checkMovingAiResult(scen[2], r2), "");
+
+  // Wrong answers are reported: a path for the unreachable pair, "unreachable" for the others,
+  // a cost off the optimal length.
+  EXPECT_NE(checkMovingAiResult(scen[0], r2).find("expected unreachable"), std::string::npos);
+  PlanResult timed_out = r0;
+  timed_out.status = PlanStatus::kTimedOut;
+  EXPECT_NE(checkMovingAiResult(scen[0], timed_out).find("timed_out"), std::string::npos);
+  EXPECT_NE(checkMovingAiResult(scen[1], r0).find("unreachable"), std::string::npos);
+  EXPECT_NE(checkMovingAiResult(scen[2], r0).find("unreachable"), std::string::npos);
+  PlanResult longer = r2;
+  longer.cost = 1.0 + 2e-5;
+  EXPECT_NE(checkMovingAiResult(scen[2], longer).find("optimal 1.000000"), std::string::npos);
+  longer.cost = 1.0 + 0.5e-5;
+  EXPECT_EQ(checkMovingAiResult(scen[2], longer), "");
 }
 
 TEST(PlanningMovingAiIo, ScenariosWithoutVersionSpaceSeparatedAndBlankLines) {

@@ -29,12 +29,12 @@
 namespace mbot::planning {
 namespace {
 
-// .../src/mbot_core/test/this.cpp -> .../../shared/datasets/movingai (the project root's
-// sibling `shared`).
+// $MBOT_DATASETS/movingai, else .../src/mbot_core/test/this.cpp -> .../../shared/datasets/movingai
+// (the project root's sibling `shared`).
 std::string movingAiDir() {
   std::string path = __FILE__;
   for (int up = 0; up < 4; ++up) path = path.substr(0, path.find_last_of('/'));
-  return path + "/../shared/datasets/movingai";
+  return movingAiDatasetDir(path);
 }
 
 // Solves scenarios 0, stride, 2 stride, ... of `map_rel` (relative to movingAiDir()) and
@@ -64,6 +64,16 @@ void expectOptimal(const std::string& map_rel, size_t stride) {
   for (size_t i = 0; i < scen.size(); i += stride) {
     const MovingAiScenario& s = scen[i];
     const PlanResult r = planner.plan(s.start, s.goal);
+    if (isUnreachableScenario(s)) {  // none in these two files; the dao set has 173
+      const std::string problem = checkMovingAiResult(s, r);
+      if (!problem.empty()) {
+        ADD_FAILURE() << map_rel << " scenario " << i << ": " << problem;
+        if (++failures > 10) break;
+      } else {
+        ++solved;
+      }
+      continue;
+    }
     if (!r.ok()) {
       ADD_FAILURE() << map_rel << " scenario " << i << ": " << toString(r.status) << " "
                     << r.message;

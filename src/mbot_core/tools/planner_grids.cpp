@@ -5,12 +5,14 @@
 //
 //   planner_grids [--repeat N] [--grid NAME]
 //
-// Each query is planned N times (default 10). A planning time is std::chrono::steady_clock
-// around AStarPlanner::plan() plus, for a found path, simplifyPath() (what a robot's plan
-// request costs once the map is in place); the distance grid build and setGrid() are timed
-// once per grid and printed separately. For successful and failed plans separately, per grid:
-// count, min, mean, max, median (mean of the middle two for an even count) and standard
-// deviation (population) in microseconds.
+// Each query is planned N times (default 10). A planning time is this thread's CPU time
+// (CLOCK_THREAD_CPUTIME_ID, so other processes on a loaded machine do not count) around
+// AStarPlanner::plan() plus, for a found path, simplifyPath() (what a robot's plan request
+// costs once the map is in place); the distance grid build and setGrid() are timed once per
+// grid (steady clock) and printed separately. For successful and failed plans separately, per
+// grid: count, min, mean, max, median (mean of the middle two for an even count) and standard
+// deviation (population) in microseconds, and the plan time per node expanded (ns: summed
+// time / summed expansions over the plans that expanded any).
 //
 // Checks, on the first repetition of each query: the status equals the query's expected one,
 // and every path found passes checkPlannedPath() (each cell and each simplified segment keeps
@@ -21,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -70,19 +73,37 @@ Stats stats(std::vector<double> v) {
   return s;
 }
 
+// This thread's CPU time (us).
+double threadCpuUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
+}
+
+// times[g][k] us for plans that expanded expanded[g][k] nodes.
 void printTable(const char* title, const std::vector<std::string>& names,
-                const std::vector<std::vector<double>>& times) {
+                const std::vector<std::vector<double>>& times,
+                const std::vector<std::vector<double>>& expanded) {
   std::printf("\n%s (us)\n", title);
-  std::printf("%-8s %6s %9s %9s %9s %9s %9s\n", "grid", "count", "min", "mean", "max", "median",
-              "stddev");
+  std::printf("%-8s %6s %9s %9s %9s %9s %9s %7s\n", "grid", "count", "min", "mean", "max",
+              "median", "stddev", "ns_exp");
   for (size_t g = 0; g < names.size(); ++g) {
     const Stats s = stats(times[g]);
     if (s.count == 0) {
-      std::printf("%-8s %6d %9s %9s %9s %9s %9s\n", names[g].c_str(), 0, "-", "-", "-", "-", "-");
+      std::printf("%-8s %6d %9s %9s %9s %9s %9s %7s\n", names[g].c_str(), 0, "-", "-", "-", "-",
+                  "-", "-");
       continue;
     }
-    std::printf("%-8s %6zu %9.1f %9.1f %9.1f %9.1f %9.1f\n", names[g].c_str(), s.count, s.min,
-                s.mean, s.max, s.median, s.stddev);
+    double us = 0.0;
+    double exp = 0.0;
+    for (size_t k = 0; k < times[g].size(); ++k) {
+      if (expanded[g][k] > 0) {
+        us += times[g][k];
+        exp += expanded[g][k];
+      }
+    }
+    std::printf("%-8s %6zu %9.1f %9.1f %9.1f %9.1f %9.1f %7.1f\n", names[g].c_str(), s.count,
+                s.min, s.mean, s.max, s.median, s.stddev, exp > 0 ? 1e3 * us / exp : 0.0);
   }
 }
 
@@ -153,6 +174,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> names;
   std::vector<std::vector<double>> ok_us;
   std::vector<std::vector<double>> fail_us;
+  std::vector<std::vector<double>> ok_exp;
+  std::vector<std::vector<double>> fail_exp;
   std::vector<double> build_ms;
   int checks = 0;
   int check_failures = 0;
@@ -160,6 +183,8 @@ int main(int argc, char** argv) {
     names.push_back(g.name);
     ok_us.emplace_back();
     fail_us.emplace_back();
+    ok_exp.emplace_back();
+    fail_exp.emplace_back();
     Clock::time_point t0 = Clock::now();
     const ObstacleDistanceGrid grid(g.map, dist_options);
     AStarPlanner planner(astar);
@@ -168,12 +193,13 @@ int main(int argc, char** argv) {
 
     for (const TestGridQuery& q : g.queries) {
       for (int k = 0; k < repeat; ++k) {
-        t0 = Clock::now();
+        const double c0 = threadCpuUs();
         const PlanResult r = planner.plan(q.start, q.goal);
         std::vector<WorldPoint> waypoints;
         if (r.ok()) waypoints = mbot::planning::simplifyPath(r.cells, grid, simplify);
-        const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+        const double us = threadCpuUs() - c0;
         (r.ok() ? ok_us : fail_us).back().push_back(us);
+        (r.ok() ? ok_exp : fail_exp).back().push_back(r.nodes_expanded);
         if (k > 0) continue;
 
         std::string problem;
@@ -199,8 +225,8 @@ int main(int argc, char** argv) {
     }
   }
 
-  printTable("Successful plans: A* plan() + simplifyPath() time", names, ok_us);
-  printTable("Failed plans: A* plan() time", names, fail_us);
+  printTable("Successful plans: A* plan() + simplifyPath() time", names, ok_us, ok_exp);
+  printTable("Failed plans: A* plan() time", names, fail_us, fail_exp);
   std::printf("\nDistance grid build + setGrid() (ms):");
   for (size_t g = 0; g < names.size(); ++g) {
     std::printf(" %s %.2f", names[g].c_str(), build_ms[g]);
