@@ -159,8 +159,9 @@ void BM_PlanGrid(benchmark::State& state) {
   }
   state.SetLabel(kNames[which]);
   state.counters["expanded"] = r.nodes_expanded;
-  state.counters["per_exp"] = benchmark::Counter(
-      r.nodes_expanded, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_exp"] =
+      benchmark::Counter(r.nodes_expanded, benchmark::Counter::kIsIterationInvariantRate |
+                                               benchmark::Counter::kInvert);
   state.counters["path_m"] = r.length_m;
   mbot::planning::PathSimplifierOptions so;
   state.counters["waypoints"] = mbot::planning::simplifyPath(r.cells, grid, so).size();
@@ -219,8 +220,9 @@ void BM_MovingAiMaze(benchmark::State& state) {
   state.counters["scenario"] = i;
   state.counters["expanded"] = r.nodes_expanded;
   state.counters["cost"] = r.cost;
-  state.counters["per_exp"] = benchmark::Counter(
-      r.nodes_expanded, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_exp"] =
+      benchmark::Counter(r.nodes_expanded, benchmark::Counter::kIsIterationInvariantRate |
+                                               benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_MovingAiMaze)->Arg(100)->Arg(500)->Arg(999)->Unit(benchmark::kMillisecond);
 
@@ -259,9 +261,9 @@ void BM_MovingAiSet(benchmark::State& state) {
   state.counters["queries"] = scen.size();
   state.counters["per_exp"] = benchmark::Counter(
       expanded, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["per_query"] =
-      benchmark::Counter(static_cast<double>(scen.size()),
-                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_query"] = benchmark::Counter(
+      static_cast<double>(scen.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_MovingAiSet)->DenseRange(0, 9)->Unit(benchmark::kMillisecond);
 

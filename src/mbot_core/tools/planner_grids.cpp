@@ -85,8 +85,8 @@ void printTable(const char* title, const std::vector<std::string>& names,
                 const std::vector<std::vector<double>>& times,
                 const std::vector<std::vector<double>>& expanded) {
   std::printf("\n%s (us)\n", title);
-  std::printf("%-8s %6s %9s %9s %9s %9s %9s %7s\n", "grid", "count", "min", "mean", "max",
-              "median", "stddev", "ns_exp");
+  std::printf("%-8s %6s %9s %9s %9s %9s %9s %7s\n", "grid", "count", "min", "mean", "max", "median",
+              "stddev", "ns_exp");
   for (size_t g = 0; g < names.size(); ++g) {
     const Stats s = stats(times[g]);
     if (s.count == 0) {
@@ -102,8 +102,8 @@ void printTable(const char* title, const std::vector<std::string>& names,
         exp += expanded[g][k];
       }
     }
-    std::printf("%-8s %6zu %9.1f %9.1f %9.1f %9.1f %9.1f %7.1f\n", names[g].c_str(), s.count,
-                s.min, s.mean, s.max, s.median, s.stddev, exp > 0 ? 1e3 * us / exp : 0.0);
+    std::printf("%-8s %6zu %9.1f %9.1f %9.1f %9.1f %9.1f %7.1f\n", names[g].c_str(), s.count, s.min,
+                s.mean, s.max, s.median, s.stddev, exp > 0 ? 1e3 * us / exp : 0.0);
   }
 }
 

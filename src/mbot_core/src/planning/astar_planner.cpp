@@ -87,6 +87,16 @@ void AStarPlanner::setGrid(const ObstacleDistanceGrid& grid) {
   sin_yaw_ = std::sin(grid.originYawRad());
 
   const size_t n = static_cast<size_t>(width_) * static_cast<size_t>(height_);
+  // Division by the width as a multiply and shift: with l = ceil(log2 width) and
+  // m = ceil(2^(32 + l) / width), floor(i * m / 2^(32 + l)) = floor(i / width) for every
+  // i < 2^32 (Granlund and Montgomery 1994); i < 2^31 keeps i * m < 2^64.
+  {
+    int l = 0;
+    while ((int64_t{1} << l) < std::max(width_, 1)) ++l;
+    row_shift_ = 32 + l;
+    const uint64_t w = static_cast<uint64_t>(std::max(width_, 1));
+    row_magic_ = ((uint64_t{1} << row_shift_) + w - 1) / w;
+  }
   penalty_.resize(n);
   const double clear = options_.min_clearance_m;
   const double band = options_.cost_band_m;
@@ -134,6 +144,20 @@ void AStarPlanner::setGrid(const ObstacleDistanceGrid& grid) {
   const uint64_t q_min = quantise(min_penalty);
   h_straight_ = straight_units_ + 2 * q_min;
   h_diag_ = diag_units_ + ((2 * q_min * diag_units_) >> unit_shift_);
+
+  // Bucket queue geometry: window = the dearest move + the dearest heuristic move; buckets of
+  // 1/64 of a straight move (fewer distinct keys per bucket than that are rare), widened until
+  // at most 4096 buckets span the window plus one bucket.
+  const uint64_t max_q = quantise(max_penalty);
+  const uint64_t max_move = diag_units_ + ((2 * max_q * diag_units_) >> unit_shift_);
+  window_units_ = max_move + h_diag_ + 1;
+  bucket_shift_ = std::max(0, unit_shift_ - 6);
+  while ((window_units_ >> bucket_shift_) + 2 > 4096) ++bucket_shift_;
+  size_t bucket_count = 64;
+  while (bucket_count < (window_units_ >> bucket_shift_) + 2) bucket_count *= 2;
+  buckets_.resize(bucket_count);
+  for (auto& b : buckets_) b.clear();
+  bucket_bits_.assign(bucket_count / 64, 0);
 
   if (nodes_.size() != n) {  // a new size invalidates every stamp
     nodes_.assign(n, Node{0, 0, 0});
@@ -224,15 +248,60 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
     const uint64_t dr = static_cast<uint64_t>(std::abs(row - goal_row));
     return std::max(dc, dr) * hs + std::min(dc, dr) * hd_minus_hs;
   };
-  for (auto& b : bucket_) b.clear();
-  nonempty_ = 0;
-  last_ = 0;
-  auto push = [this](uint64_t key, int32_t index) {
-    key = std::max(key, last_);  // never needed with a consistent heuristic: a safeguard
-    const uint64_t x = key ^ last_;
-    const int b = x == 0 ? 0 : 64 - __builtin_clzll(x);
-    bucket_[b].push_back({key, index});
-    if (b > 0) nonempty_ |= uint64_t{1} << (b - 1);
+  // The queue (empty: every search empties what it leaves, see the end).
+  const size_t bucket_mask = buckets_.size() - 1;
+  const int bshift = bucket_shift_;
+  uint64_t last = heuristic(start_i % width_, start_i / width_);
+  size_t cur = (last >> bshift) & bucket_mask;
+  uint32_t seq = 0;
+  std::vector<OpenEntry>* const buckets = buckets_.data();
+  uint64_t* const bits = bucket_bits_.data();
+  auto push = [&](uint64_t key, int32_t index) {
+    key = std::max(key, last);  // never needed with a consistent heuristic: a safeguard
+    const size_t b = (key >> bshift) & bucket_mask;
+    std::vector<OpenEntry>& v = buckets[b];
+    const OpenEntry e{key, index, ++seq};
+    if (b != cur) {
+      v.push_back(e);
+      bits[b >> 6] |= uint64_t{1} << (b & 63);
+      return;
+    }
+    // The current bucket, sorted: in front of the entries with smaller keys (usually none).
+    v.push_back(e);
+    size_t k = v.size() - 1;
+    while (k > 0 && v[k - 1].key < key) {
+      v[k] = v[k - 1];
+      --k;
+    }
+    v[k] = e;
+  };
+  // Makes the next non-empty bucket after `cur` (circularly) the current one; false if none.
+  const size_t words = bucket_bits_.size();
+  auto advance = [&]() {
+    size_t w = (cur + 1) >> 6;
+    uint64_t m = (cur + 1) & 63 ? ~uint64_t{0} << ((cur + 1) & 63) : ~uint64_t{0};
+    if (w >= words) {
+      w = 0;
+      m = ~uint64_t{0};
+    }
+    for (size_t tries = 0; tries <= words; ++tries) {
+      const uint64_t x = bits[w] & m;
+      if (x != 0) {
+        const size_t b = w * 64 + __builtin_ctzll(x);
+        bits[w] &= ~(uint64_t{1} << (b & 63));
+        cur = b;
+        std::vector<OpenEntry>& v = buckets[b];
+        if (v.size() > 1) {
+          std::sort(v.begin(), v.end(), [](const OpenEntry& a, const OpenEntry& c) {
+            return a.key > c.key || (a.key == c.key && a.seq < c.seq);
+          });
+        }
+        return true;
+      }
+      m = ~uint64_t{0};
+      w = w + 1 == words ? 0 : w + 1;
+    }
+    return false;
   };
 
   Node* const nodes = nodes_.data();
@@ -243,27 +312,21 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
   const uint64_t step[2] = {straight_units_, diag_units_};
   const int shift = unit_shift_;
   const int max_expansions = options_.max_expansions;
+  const uint64_t row_magic = row_magic_;
+  const int row_shift = row_shift_;
 
   nodes[start_i].g = 0;
   nodes[start_i].stamp = open_stamp;
   parent_move[start_i] = 8;  // none
-  push(heuristic(start_i % width_, start_i / width_), start_i);
+  push(last, start_i);
 
   int expanded = 0;
-  std::vector<OpenEntry>& zero = bucket_[0];
   for (;;) {
-    if (zero.empty()) {
-      if (nonempty_ == 0) break;
-      std::vector<OpenEntry>& src = bucket_[__builtin_ctzll(nonempty_) + 1];
-      nonempty_ &= nonempty_ - 1;
-      uint64_t lo = src.front().key;
-      for (const OpenEntry& e : src) lo = std::min(lo, e.key);
-      last_ = lo;
-      for (const OpenEntry& e : src) push(e.key, e.index);
-      src.clear();
-    }
-    const int32_t i = zero.back().index;
-    zero.pop_back();
+    if (buckets[cur].empty() && !advance()) break;
+    std::vector<OpenEntry>& v = buckets[cur];
+    const int32_t i = v.back().index;
+    last = v.back().key;
+    v.pop_back();
     Node& node = nodes[i];
     if (node.stamp == closed_stamp) continue;  // stale entry
     if (i == goal_i) {
@@ -276,8 +339,8 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
     }
     node.stamp = closed_stamp;
     ++expanded;
-    const int col = i % width_;
-    const int row = i / width_;
+    const int row = static_cast<int>((static_cast<uint64_t>(i) * row_magic) >> row_shift);
+    const int col = i - row * width_;
     const uint64_t g_i = node.g;
     const uint64_t q_i = node.q;
     for (unsigned m = moves[i]; m != 0; m &= m - 1) {
@@ -298,6 +361,12 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
         push(ng + heuristic(col + kDc[k], row + kDr[k]), j);
       }
     }
+  }
+  // A found or timed-out search leaves entries: empty their buckets for the next one.
+  buckets[cur].clear();
+  for (size_t w = 0; w < words; ++w) {
+    for (uint64_t x = bits[w]; x != 0; x &= x - 1) buckets[w * 64 + __builtin_ctzll(x)].clear();
+    bits[w] = 0;
   }
   *expanded_out = expanded;
 }

@@ -138,7 +138,10 @@ class AStarPlanner {
   double origin_y_m_ = 0.0;
   double cos_yaw_ = 1.0;
   double sin_yaw_ = 0.0;
-  bool use_band_ = false;  // some passable cell has a penalty > 0
+  bool use_band_ = false;
+  // row = (index * row_magic_) >> row_shift_ for every cell index (no division per expansion).
+  uint64_t row_magic_ = 1;
+  int row_shift_ = 0;  // some passable cell has a penalty > 0
   int unit_shift_ = 24;
   uint64_t straight_units_ = 0;  // one straight move without penalty
   uint64_t diag_units_ = 0;      // round(sqrt 2 * straight_units_)
@@ -162,19 +165,25 @@ class AStarPlanner {
   std::vector<Node> nodes_;
   uint32_t search_id_ = 0;
 
-  // Monotone priority queue (radix heap, Ahuja et al. 1990) over 64-bit keys: an entry with key
-  // k sits in bucket 0 when k == last_, else in bucket 64 - clz(k ^ last_) (the highest bit
-  // where it differs from the last key popped). Popping empties bucket 0 last in, first out
-  // (ties go to the newest entry, i.e. the deeper node), then refills it from the lowest
-  // non-empty bucket. O(1) push, amortised O(log C) pop. Stale entries (a node reached again
-  // more cheaply) are dropped when popped: their node is closed by then.
+  // Open list: a circular bucket queue over the keys f = g + h. With a consistent heuristic a
+  // pushed key lies in [last popped, last popped + window_units_) (the child of the node just
+  // popped costs at most one move more in g and one heuristic move more in h), so
+  // buckets_.size() buckets of 2^bucket_shift_ units each (together wider than the window) hold
+  // every open key without two ranges sharing a bucket. The bucket of the last popped key
+  // (the current one) is kept sorted (key descending, then push order ascending) and popped from
+  // the back: exact minimum first, ties to the newest entry (the deeper node); an entry for a
+  // later bucket is only appended, and its bucket is sorted when it becomes the current one.
+  // Stale entries (a node reached again more cheaply) are dropped when popped: their node is
+  // closed by then.
   struct OpenEntry {
     uint64_t key;
     int32_t index;
+    uint32_t seq;
   };
-  std::vector<OpenEntry> bucket_[65];
-  uint64_t nonempty_ = 0;  // bit b - 1 set when bucket b (1..64) is not empty
-  uint64_t last_ = 0;
+  std::vector<std::vector<OpenEntry>> buckets_;
+  std::vector<uint64_t> bucket_bits_;  // bit b set: bucket b (not the current one) not empty
+  int bucket_shift_ = 0;
+  uint64_t window_units_ = 0;
 };
 
 }  // namespace mbot::planning
