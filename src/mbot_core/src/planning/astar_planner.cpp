@@ -15,6 +15,46 @@ constexpr double kSqrt2 = 1.41421356237309504880;
 constexpr int kDc[8] = {1, 0, -1, 0, 1, -1, -1, 1};
 constexpr int kDr[8] = {0, 1, 0, -1, 1, 1, -1, -1};
 
+// Pruned moves (pure-grid search). A node i reached from its parent p by move k needs not
+// try a neighbour j that p reaches directly by an allowed move strictly cheaper than the
+// move k plus the move i -> j (or j == p): p was expanded before i, so j already holds a g at
+// most that, and the move from i could not improve it. kPruned[k][moves of p] is the mask of
+// i's moves to skip; k == 8 (the start, no parent) skips nothing. Only for uniform costs: with
+// obstacle penalties the direct move may be dearer (then only the parent itself is skipped).
+struct PruneTable {
+  uint8_t mask[9][256];
+  uint8_t parent_only[9];
+  PruneTable() : mask{}, parent_only{} {
+    for (int k = 0; k < 8; ++k) {
+      const double ck = k >= 4 ? kSqrt2 : 1.0;
+      for (int mp = 0; mp < 256; ++mp) {
+        uint8_t m = 0;
+        for (int d = 0; d < 8; ++d) {
+          const int x = kDc[k] + kDc[d];  // j relative to p
+          const int y = kDr[k] + kDr[d];
+          if (x == 0 && y == 0) {
+            m |= static_cast<uint8_t>(1u << d);
+            continue;
+          }
+          for (int e = 0; e < 8; ++e) {
+            if (kDc[e] != x || kDr[e] != y || !(mp >> e & 1)) continue;
+            const double direct = e >= 4 ? kSqrt2 : 1.0;
+            const double via_i = ck + (d >= 4 ? kSqrt2 : 1.0);
+            if (direct < via_i - 1e-9) m |= static_cast<uint8_t>(1u << d);
+          }
+        }
+        mask[k][mp] = m;
+      }
+      for (int d = 0; d < 8; ++d) {
+        if (kDc[k] + kDc[d] == 0 && kDr[k] + kDr[d] == 0) {
+          parent_only[k] = static_cast<uint8_t>(1u << d);
+        }
+      }
+    }
+  }
+};
+const PruneTable kPrune;
+
 std::string cellText(const Cell& c) {
   return "(" + std::to_string(c.col) + ", " + std::to_string(c.row) + ")";
 }
@@ -131,7 +171,7 @@ void AStarPlanner::setGrid(const ObstacleDistanceGrid& grid) {
       static_cast<double>(std::max<size_t>(n, 1)) * 1.5 * (1.0 + 2 * max_half);
   unit_shift_ = 24;
   while (unit_shift_ > 0 && (std::ldexp(max_half, unit_shift_) >= 2147483647.0 ||
-                             std::ldexp(worst_path, unit_shift_) >= 4.6e18)) {
+                             std::ldexp(worst_path, unit_shift_) >= 1.4e14)) {
     --unit_shift_;
   }
   straight_units_ = uint64_t{1} << unit_shift_;
@@ -159,10 +199,11 @@ void AStarPlanner::setGrid(const ObstacleDistanceGrid& grid) {
   for (auto& b : buckets_) b.clear();
   bucket_bits_.assign(bucket_count / 64, 0);
 
-  if (nodes_.size() != n) {  // a new size invalidates every stamp
-    nodes_.assign(n, Node{0, 0, 0});
+  if (state_.size() != n) {  // a new size invalidates every stamp
+    state_.assign(n, 0);
     search_id_ = 0;
   }
+  q_.assign(n, 0);
   moves_.assign(n, 0);
   parent_move_.assign(n, 0);
   auto passable = [this](int col, int row) {
@@ -172,7 +213,7 @@ void AStarPlanner::setGrid(const ObstacleDistanceGrid& grid) {
   for (int row = 0; row < height_; ++row) {
     for (int col = 0; col < width_; ++col) {
       const size_t i = static_cast<size_t>(row) * width_ + col;
-      nodes_[i].q = penalty_[i] > 0.0f ? quantise(penalty_[i]) : 0u;
+      q_[i] = penalty_[i] > 0.0f ? quantise(penalty_[i]) : 0u;
       if (!passable(col, row)) continue;
       uint8_t m = 0;
       for (int k = 0; k < 4; ++k) {
@@ -234,13 +275,14 @@ PlanResult AStarPlanner::plan(const WorldPoint& start, const WorldPoint& goal) {
 template <bool kBand>
 void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goal_row,
                           int* expanded_out, bool* found, bool* timed_out) {
-  // New search: bump the stamp; on wrap-around clear them once.
-  if (++search_id_ >= 0x7fffffffu) {
-    for (Node& n : nodes_) n.stamp = 0;
+  // New search: bump the stamp; on wrap-around (16 bits) clear them once.
+  if (++search_id_ >= 0x8000u) {
+    std::fill(state_.begin(), state_.end(), 0);
     search_id_ = 1;
   }
-  const uint32_t open_stamp = 2 * search_id_;
-  const uint32_t closed_stamp = open_stamp + 1;
+  constexpr uint64_t kGMask = (uint64_t{1} << 48) - 1;
+  const uint64_t open_tag = uint64_t{2 * search_id_} << 48;
+  const uint64_t closed_tag = open_tag + (uint64_t{1} << 48);
   const uint64_t hs = h_straight_;
   const uint64_t hd_minus_hs = h_diag_ - h_straight_;
   auto heuristic = [=](int col, int row) {
@@ -256,7 +298,7 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
   uint32_t seq = 0;
   std::vector<OpenEntry>* const buckets = buckets_.data();
   uint64_t* const bits = bucket_bits_.data();
-  auto push = [&](uint64_t key, int32_t index) {
+  auto push = [&](uint64_t key, int32_t index) __attribute__((always_inline)) {
     key = std::max(key, last);  // never needed with a consistent heuristic: a safeguard
     const size_t b = (key >> bshift) & bucket_mask;
     std::vector<OpenEntry>& v = buckets[b];
@@ -304,7 +346,8 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
     return false;
   };
 
-  Node* const nodes = nodes_.data();
+  uint64_t* const state = state_.data();
+  const uint32_t* const qs = q_.data();
   const uint8_t* const moves = moves_.data();
   uint8_t* const parent_move = parent_move_.data();
   int32_t offset[8];
@@ -315,9 +358,8 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
   const uint64_t row_magic = row_magic_;
   const int row_shift = row_shift_;
 
-  nodes[start_i].g = 0;
-  nodes[start_i].stamp = open_stamp;
-  parent_move[start_i] = 8;  // none
+  state[start_i] = open_tag;  // g = 0
+  parent_move[start_i] = 8;   // none
   push(last, start_i);
 
   int expanded = 0;
@@ -327,8 +369,8 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
     const int32_t i = v.back().index;
     last = v.back().key;
     v.pop_back();
-    Node& node = nodes[i];
-    if (node.stamp == closed_stamp) continue;  // stale entry
+    const uint64_t s = state[i];
+    if (s >= closed_tag) continue;  // stale entry
     if (i == goal_i) {
       *found = true;
       break;
@@ -337,26 +379,32 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
       *timed_out = true;
       break;
     }
-    node.stamp = closed_stamp;
+    state[i] = closed_tag | (s & kGMask);
     ++expanded;
     const int row = static_cast<int>((static_cast<uint64_t>(i) * row_magic) >> row_shift);
     const int col = i - row * width_;
-    const uint64_t g_i = node.g;
-    const uint64_t q_i = node.q;
-    for (unsigned m = moves[i]; m != 0; m &= m - 1) {
+    const uint64_t g_i = s & kGMask;
+    const uint64_t q_i = kBand ? qs[i] : 0;
+    const int from = parent_move[i];
+    unsigned todo = moves[i];
+    if (kBand) {
+      todo &= ~static_cast<unsigned>(kPrune.parent_only[from]);
+    } else if (from < 8) {
+      todo &= ~static_cast<unsigned>(kPrune.mask[from][moves[i - offset[from]]]);
+    }
+    for (unsigned m = todo; m != 0; m &= m - 1) {
       const int k = __builtin_ctz(m);
       const int32_t j = i + offset[k];
-      Node& next = nodes[j];
-      if (next.stamp == closed_stamp) continue;
+      const uint64_t sj = state[j];
+      if (sj >= closed_tag) continue;
       uint64_t cost = step[k >= 4];
       if (kBand) {
-        const uint64_t q = q_i + next.q;
+        const uint64_t q = q_i + qs[j];
         cost += k >= 4 ? (q * diag_units_) >> shift : q;
       }
       const uint64_t ng = g_i + cost;
-      if (next.stamp != open_stamp || ng < next.g) {
-        next.g = ng;
-        next.stamp = open_stamp;
+      if (sj < open_tag || (open_tag | ng) < sj) {
+        state[j] = open_tag | ng;
         parent_move[j] = static_cast<uint8_t>(k);
         push(ng + heuristic(col + kDc[k], row + kDr[k]), j);
       }

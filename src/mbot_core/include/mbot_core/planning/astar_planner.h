@@ -117,8 +117,9 @@ class AStarPlanner {
 
  private:
   // The search in fixed point: every cost is an integer number of "units", `unit_shift_`
-  // binary places below one cell of straight move (2^24 units unless the penalties are huge,
-  // see setGrid()). A straight move costs kStraight + q(a) + q(b), a diagonal kDiag +
+  // binary places below one cell of straight move (2^24 units unless the map is huge or the
+  // penalties are, see setGrid(): every path cost must fit 47 bits). A straight move costs
+  // kStraight + q(a) + q(b), a diagonal kDiag +
   // ((q(a) + q(b)) * kDiag >> unit_shift_), q = round(half penalty * 2^unit_shift_): each move
   // within 1.5 units of its exact cost, so the path found is optimal within 1e-7 relative, and
   // the octile heuristic in the same integers (scaled by the map's smallest move costs) is
@@ -155,14 +156,13 @@ class AStarPlanner {
   std::vector<uint8_t> moves_;
   // Per cell: the move that reached it in the last search (parent = cell - offset of it).
   std::vector<uint8_t> parent_move_;
-  // Per cell search state, 16 bytes: valid only when stamp is 2 * search_id_ (open) or
-  // 2 * search_id_ + 1 (closed), so nothing is cleared per plan; q is static (see above).
-  struct Node {
-    uint64_t g;
-    uint32_t stamp;
-    uint32_t q;
-  };
-  std::vector<Node> nodes_;
+  // Per cell: q (see above; read only in the cost-band search).
+  std::vector<uint32_t> q_;
+  // Per cell search state, 8 bytes: stamp << 48 | g. Valid only when the stamp is
+  // 2 * search_id_ (open) or 2 * search_id_ + 1 (closed), so nothing is cleared per plan (all
+  // stamps are reset once every 32767 plans); older stamps are smaller, so "closed" is
+  // state >= the closed tag and "not yet reached in this search" state < the open tag.
+  std::vector<uint64_t> state_;
   uint32_t search_id_ = 0;
 
   // Open list: a circular bucket queue over the keys f = g + h. With a consistent heuristic a
