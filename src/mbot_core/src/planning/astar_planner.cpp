@@ -21,6 +21,34 @@ constexpr int kDr[8] = {0, 1, 0, -1, 1, 1, -1, -1};
 // most that, and the move from i could not improve it. kPruned[k][moves of p] is the mask of
 // i's moves to skip; k == 8 (the start, no parent) skips nothing. Only for uniform costs: with
 // obstacle penalties the direct move may be dearer (then only the parent itself is skipped).
+// log2 of the open list's buckets per straight move (see setGrid()).
+constexpr int kBucketFraction = 9;
+
+// A bucket's entries in push order -> key descending, push order kept among equal keys (a
+// stable sort), so the back is the smallest key pushed last. Usually already so.
+template <typename Entry>
+void sortBucket(std::vector<Entry>* bucket) {
+  std::vector<Entry>& v = *bucket;
+  const size_t n = v.size();
+  size_t k = 1;
+  while (k < n && v[k - 1].key >= v[k].key) ++k;
+  if (k == n) return;
+  if (n > 32) {
+    std::stable_sort(v.begin(), v.end(),
+                     [](const Entry& a, const Entry& b) { return a.key > b.key; });
+    return;
+  }
+  for (; k < n; ++k) {
+    const Entry e = v[k];
+    size_t j = k;
+    while (j > 0 && v[j - 1].key < e.key) {
+      v[j] = v[j - 1];
+      --j;
+    }
+    v[j] = e;
+  }
+}
+
 struct PruneTable {
   uint8_t mask[9][256];
   uint8_t parent_only[9];
@@ -186,12 +214,12 @@ void AStarPlanner::setGrid(const ObstacleDistanceGrid& grid) {
   h_diag_ = diag_units_ + ((2 * q_min * diag_units_) >> unit_shift_);
 
   // Bucket queue geometry: window = the dearest move + the dearest heuristic move; buckets of
-  // 1/64 of a straight move (fewer distinct keys per bucket than that are rare), widened until
-  // at most 4096 buckets span the window plus one bucket.
+  // 2^-kBucketFraction of a straight move (so that a bucket rarely holds more than one distinct
+  // key), widened until at most 4096 buckets span the window plus one bucket.
   const uint64_t max_q = quantise(max_penalty);
   const uint64_t max_move = diag_units_ + ((2 * max_q * diag_units_) >> unit_shift_);
   window_units_ = max_move + h_diag_ + 1;
-  bucket_shift_ = std::max(0, unit_shift_ - 6);
+  bucket_shift_ = std::max(0, unit_shift_ - kBucketFraction);
   while ((window_units_ >> bucket_shift_) + 2 > 4096) ++bucket_shift_;
   size_t bucket_count = 64;
   while (bucket_count < (window_units_ >> bucket_shift_) + 2) bucket_count *= 2;
@@ -295,14 +323,13 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
   const int bshift = bucket_shift_;
   uint64_t last = heuristic(start_i % width_, start_i / width_);
   size_t cur = (last >> bshift) & bucket_mask;
-  uint32_t seq = 0;
   std::vector<OpenEntry>* const buckets = buckets_.data();
   uint64_t* const bits = bucket_bits_.data();
   auto push = [&](uint64_t key, int32_t index) __attribute__((always_inline)) {
     key = std::max(key, last);  // never needed with a consistent heuristic: a safeguard
     const size_t b = (key >> bshift) & bucket_mask;
     std::vector<OpenEntry>& v = buckets[b];
-    const OpenEntry e{key, index, ++seq};
+    const OpenEntry e{key, index};
     if (b != cur) {
       v.push_back(e);
       bits[b >> 6] |= uint64_t{1} << (b & 63);
@@ -333,11 +360,7 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
         bits[w] &= ~(uint64_t{1} << (b & 63));
         cur = b;
         std::vector<OpenEntry>& v = buckets[b];
-        if (v.size() > 1) {
-          std::sort(v.begin(), v.end(), [](const OpenEntry& a, const OpenEntry& c) {
-            return a.key > c.key || (a.key == c.key && a.seq < c.seq);
-          });
-        }
+        if (v.size() > 1) sortBucket(&v);
         return true;
       }
       m = ~uint64_t{0};

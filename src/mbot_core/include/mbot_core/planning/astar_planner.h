@@ -170,15 +170,14 @@ class AStarPlanner {
   // popped costs at most one move more in g and one heuristic move more in h), so
   // buckets_.size() buckets of 2^bucket_shift_ units each (together wider than the window) hold
   // every open key without two ranges sharing a bucket. The bucket of the last popped key
-  // (the current one) is kept sorted (key descending, then push order ascending) and popped from
-  // the back: exact minimum first, ties to the newest entry (the deeper node); an entry for a
-  // later bucket is only appended, and its bucket is sorted when it becomes the current one.
+  // (the current one) is kept sorted (key descending, push order kept among equal keys) and
+  // popped from the back: exact minimum first, ties to the newest entry (the deeper node); an entry
+  // for a later bucket is only appended, and its bucket is sorted when it becomes the current one.
   // Stale entries (a node reached again more cheaply) are dropped when popped: their node is
   // closed by then.
   struct OpenEntry {
     uint64_t key;
     int32_t index;
-    uint32_t seq;
   };
   std::vector<std::vector<OpenEntry>> buckets_;
   std::vector<uint64_t> bucket_bits_;  // bit b set: bucket b (not the current one) not empty
