@@ -25,28 +25,45 @@ constexpr int kDr[8] = {0, 1, 0, -1, 1, 1, -1, -1};
 constexpr int kBucketFraction = 9;
 
 // A bucket's entries in push order -> key descending, push order kept among equal keys (a
-// stable sort), so the back is the smallest key pushed last. Usually already so.
+// stable sort), so the back is the smallest key pushed last. Usually already so or short
+// (insertion sort); otherwise a bottom-up merge sort through `scratch` (no allocation once it
+// has grown, unlike std::stable_sort).
 template <typename Entry>
-void sortBucket(std::vector<Entry>* bucket) {
+void sortBucket(std::vector<Entry>* bucket, std::vector<Entry>* scratch) {
   std::vector<Entry>& v = *bucket;
   const size_t n = v.size();
   size_t k = 1;
   while (k < n && v[k - 1].key >= v[k].key) ++k;
   if (k == n) return;
-  if (n > 32) {
-    std::stable_sort(v.begin(), v.end(),
-                     [](const Entry& a, const Entry& b) { return a.key > b.key; });
+  if (n <= 32) {
+    for (; k < n; ++k) {
+      const Entry e = v[k];
+      size_t j = k;
+      while (j > 0 && v[j - 1].key < e.key) {
+        v[j] = v[j - 1];
+        --j;
+      }
+      v[j] = e;
+    }
     return;
   }
-  for (; k < n; ++k) {
-    const Entry e = v[k];
-    size_t j = k;
-    while (j > 0 && v[j - 1].key < e.key) {
-      v[j] = v[j - 1];
-      --j;
+  if (scratch->size() < n) scratch->resize(n);
+  Entry* src = v.data();
+  Entry* dst = scratch->data();
+  for (size_t width = 1; width < n; width *= 2) {
+    for (size_t lo = 0; lo < n; lo += 2 * width) {
+      const size_t mid = std::min(n, lo + width);
+      const size_t hi = std::min(n, lo + 2 * width);
+      size_t a = lo;
+      size_t b = mid;
+      size_t o = lo;
+      while (a < mid && b < hi) dst[o++] = src[b].key > src[a].key ? src[b++] : src[a++];
+      while (a < mid) dst[o++] = src[a++];
+      while (b < hi) dst[o++] = src[b++];
     }
-    v[j] = e;
+    std::swap(src, dst);
   }
+  if (src != v.data()) std::copy(src, src + n, v.data());
 }
 
 struct PruneTable {
@@ -360,7 +377,7 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
         bits[w] &= ~(uint64_t{1} << (b & 63));
         cur = b;
         std::vector<OpenEntry>& v = buckets[b];
-        if (v.size() > 1) sortBucket(&v);
+        if (v.size() > 1) sortBucket(&v, &scratch_);
         return true;
       }
       m = ~uint64_t{0};

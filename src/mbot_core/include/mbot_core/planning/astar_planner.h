@@ -180,6 +180,7 @@ class AStarPlanner {
     int32_t index;
   };
   std::vector<std::vector<OpenEntry>> buckets_;
+  std::vector<OpenEntry> scratch_;     // for sorting a bucket
   std::vector<uint64_t> bucket_bits_;  // bit b set: bucket b (not the current one) not empty
   int bucket_shift_ = 0;
   uint64_t window_units_ = 0;
