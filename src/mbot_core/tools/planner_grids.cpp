@@ -11,8 +11,8 @@
 // costs once the map is in place); the distance grid build and setGrid() are timed once per
 // grid (steady clock) and printed separately. For successful and failed plans separately, per
 // grid: count, min, mean, max, median (mean of the middle two for an even count) and standard
-// deviation (population) in microseconds, and the plan time per node expanded (ns: summed
-// time / summed expansions over the plans that expanded any).
+// deviation (population) in microseconds, and the time per node expanded (ns: summed time /
+// summed expansions over the plans that expanded any), with and without simplifyPath().
 //
 // Checks, on the first repetition of each query: the status equals the query's expected one,
 // and every path found passes checkPlannedPath() (each cell and each simplified segment keeps
@@ -80,30 +80,35 @@ double threadCpuUs() {
   return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
 }
 
-// times[g][k] us for plans that expanded expanded[g][k] nodes.
+// times[g][k] us (plan_times[g][k] of it in plan() alone) for plans that expanded
+// expanded[g][k] nodes. ns_exp: time per expansion, plan_ns_exp: plan() alone per expansion.
 void printTable(const char* title, const std::vector<std::string>& names,
                 const std::vector<std::vector<double>>& times,
+                const std::vector<std::vector<double>>& plan_times,
                 const std::vector<std::vector<double>>& expanded) {
   std::printf("\n%s (us)\n", title);
-  std::printf("%-8s %6s %9s %9s %9s %9s %9s %7s\n", "grid", "count", "min", "mean", "max", "median",
-              "stddev", "ns_exp");
+  std::printf("%-8s %6s %9s %9s %9s %9s %9s %7s %11s\n", "grid", "count", "min", "mean", "max",
+              "median", "stddev", "ns_exp", "plan_ns_exp");
   for (size_t g = 0; g < names.size(); ++g) {
     const Stats s = stats(times[g]);
     if (s.count == 0) {
-      std::printf("%-8s %6d %9s %9s %9s %9s %9s %7s\n", names[g].c_str(), 0, "-", "-", "-", "-",
-                  "-", "-");
+      std::printf("%-8s %6d %9s %9s %9s %9s %9s %7s %11s\n", names[g].c_str(), 0, "-", "-", "-",
+                  "-", "-", "-", "-");
       continue;
     }
     double us = 0.0;
+    double plan_us = 0.0;
     double exp = 0.0;
     for (size_t k = 0; k < times[g].size(); ++k) {
       if (expanded[g][k] > 0) {
         us += times[g][k];
+        plan_us += plan_times[g][k];
         exp += expanded[g][k];
       }
     }
-    std::printf("%-8s %6zu %9.1f %9.1f %9.1f %9.1f %9.1f %7.1f\n", names[g].c_str(), s.count, s.min,
-                s.mean, s.max, s.median, s.stddev, exp > 0 ? 1e3 * us / exp : 0.0);
+    std::printf("%-8s %6zu %9.1f %9.1f %9.1f %9.1f %9.1f %7.1f %11.1f\n", names[g].c_str(), s.count,
+                s.min, s.mean, s.max, s.median, s.stddev, exp > 0 ? 1e3 * us / exp : 0.0,
+                exp > 0 ? 1e3 * plan_us / exp : 0.0);
   }
 }
 
@@ -175,6 +180,8 @@ int main(int argc, char** argv) {
   std::vector<std::vector<double>> ok_us;
   std::vector<std::vector<double>> fail_us;
   std::vector<std::vector<double>> ok_exp;
+  std::vector<std::vector<double>> ok_plan_us;  // plan() alone
+  std::vector<std::vector<double>> fail_plan_us;
   std::vector<std::vector<double>> fail_exp;
   std::vector<double> build_ms;
   int checks = 0;
@@ -184,6 +191,8 @@ int main(int argc, char** argv) {
     ok_us.emplace_back();
     fail_us.emplace_back();
     ok_exp.emplace_back();
+    ok_plan_us.emplace_back();
+    fail_plan_us.emplace_back();
     fail_exp.emplace_back();
     Clock::time_point t0 = Clock::now();
     const ObstacleDistanceGrid grid(g.map, dist_options);
@@ -195,11 +204,13 @@ int main(int argc, char** argv) {
       for (int k = 0; k < repeat; ++k) {
         const double c0 = threadCpuUs();
         const PlanResult r = planner.plan(q.start, q.goal);
+        const double plan_us = threadCpuUs() - c0;
         std::vector<WorldPoint> waypoints;
         if (r.ok()) waypoints = mbot::planning::simplifyPath(r.cells, grid, simplify);
         const double us = threadCpuUs() - c0;
         (r.ok() ? ok_us : fail_us).back().push_back(us);
         (r.ok() ? ok_exp : fail_exp).back().push_back(r.nodes_expanded);
+        (r.ok() ? ok_plan_us : fail_plan_us).back().push_back(plan_us);
         if (k > 0) continue;
 
         std::string problem;
@@ -225,8 +236,8 @@ int main(int argc, char** argv) {
     }
   }
 
-  printTable("Successful plans: A* plan() + simplifyPath() time", names, ok_us, ok_exp);
-  printTable("Failed plans: A* plan() time", names, fail_us, fail_exp);
+  printTable("Successful plans: A* plan() + simplifyPath() time", names, ok_us, ok_plan_us, ok_exp);
+  printTable("Failed plans: A* plan() time", names, fail_us, fail_plan_us, fail_exp);
   std::printf("\nDistance grid build + setGrid() (ms):");
   for (size_t g = 0; g < names.size(); ++g) {
     std::printf(" %s %.2f", names[g].c_str(), build_ms[g]);
