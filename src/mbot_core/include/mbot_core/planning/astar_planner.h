@@ -16,6 +16,15 @@
 // and consistent and the returned path has minimum cost.
 // With cost_weight = 0 (or cost_band_m = 0) and min_clearance_m = 0 (pureGrid()) the cost is
 // the octile path length and the path is a shortest 8-connected path.
+//
+// How it is fast (README "Navigation and exploration" has the numbers): the search runs on
+// integer costs (2^24 units per straight move, so the path found is optimal within ~1e-7
+// relative of the double formula above, and PlanResult::cost is recomputed in double from it);
+// the open list is a circular bucket queue over the window of keys a consistent heuristic
+// allows (O(1) push and pop, ties to the newest entry); the per-cell state is 8 bytes (a
+// search stamp and g in one word, nothing cleared between plans) beside a static byte of
+// allowed moves; and a node does not retry the neighbours its parent reached more cheaply
+// (uniform costs) or the parent itself (cost band). A plan allocates only its result.
 #pragma once
 
 #include <cstddef>
@@ -107,6 +116,8 @@ class AStarPlanner {
   // the map, start impassable, goal impassable; start == goal gives kOk with a one-cell path.
   // Without a grid every cell is off the map. The node arrays are kept between calls: after
   // the first plan on a grid a plan allocates only its result (and the open list if it grows).
+  // Among equal-cost paths the one returned may differ from other planners' (ties go to the
+  // node pushed last).
   PlanResult plan(const Cell& start, const Cell& goal);
   // The same between world points (map frame, m), each taken to the cell containing it.
   PlanResult plan(const WorldPoint& start, const WorldPoint& goal);
@@ -116,15 +127,15 @@ class AStarPlanner {
   WorldPoint cellToWorld(const Cell& cell) const;
 
  private:
-  // The search in fixed point: every cost is an integer number of "units", `unit_shift_`
-  // binary places below one cell of straight move (2^24 units unless the map is huge or the
-  // penalties are, see setGrid(): every path cost must fit 47 bits). A straight move costs
-  // kStraight + q(a) + q(b), a diagonal kDiag +
-  // ((q(a) + q(b)) * kDiag >> unit_shift_), q = round(half penalty * 2^unit_shift_): each move
-  // within 1.5 units of its exact cost, so the path found is optimal within 1e-7 relative, and
-  // the octile heuristic in the same integers (scaled by the map's smallest move costs) is
-  // exactly consistent, which the monotone radix queue below needs. PlanResult::cost is the
-  // returned path's cost recomputed in double from the header formula.
+  // The search in fixed point: every cost is an integer number of "units", 2^unit_shift_ per
+  // straight move without penalty (unit_shift_ = 24 unless the map or the penalties are huge,
+  // see setGrid(): every path cost must fit 47 bits). A straight move costs straight_units_ +
+  // q(a) + q(b), a diagonal diag_units_ + ((q(a) + q(b)) * diag_units_ >> unit_shift_), with
+  // q = round(half penalty * 2^unit_shift_): each move within 1.5 units of its exact cost, so
+  // the path found is optimal within ~1e-7 relative, and the octile heuristic in the same
+  // integers (over the map's cheapest straight and diagonal moves) is exactly consistent,
+  // which the bucket queue below needs. PlanResult::cost is the returned path's cost
+  // recomputed in double from the header formula.
   template <bool kBand>
   void search(int32_t start_i, int32_t goal_i, int goal_col, int goal_row, int* expanded,
               bool* found, bool* timed_out);
