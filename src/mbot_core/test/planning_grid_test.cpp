@@ -372,6 +372,42 @@ TEST(PlanningAStar, RejectsBadOptions) {
   EXPECT_THROW(AStarPlanner{o}, std::invalid_argument);
 }
 
+// The per-cell search state is stamped per plan (16 bits, reset once every 32767 plans) and the
+// open list is emptied by each plan: interleaved queries, timed-out ones among them, over more
+// than two stamp wrap-arounds keep giving the first answers.
+TEST(PlanningAStar, ManyInterleavedPlansKeepTheirAnswersAcrossStampWrapArounds) {
+  OccupancyMap m = drawMap(std::vector<std::string>(12, std::string(12, '.')));
+  for (int row = 0; row < 10; ++row) m.cells[row * 12 + 6] = mapping::kOccupiedCell;
+  PlannerFixture f(m);
+  AStarOptions o = AStarOptions::pureGrid();
+  o.max_expansions = 5;
+  PlannerFixture limited(m, o);
+  const Cell queries[3][2] = {{{0, 0}, {11, 0}}, {{11, 11}, {0, 3}}, {{5, 5}, {7, 5}}};
+  PlanResult first[3];
+  for (int q = 0; q < 3; ++q) first[q] = f.planner.plan(queries[q][0], queries[q][1]);
+  for (int q = 0; q < 3; ++q) ASSERT_TRUE(first[q].ok()) << q;
+  int mismatches = 0;
+  for (int k = 0; k < 70000; ++k) {
+    const int q = k % 3;
+    const PlanResult r = f.planner.plan(queries[q][0], queries[q][1]);
+    if (r.status != first[q].status || r.cost != first[q].cost ||
+        r.nodes_expanded != first[q].nodes_expanded || r.cells.size() != first[q].cells.size()) {
+      ++mismatches;
+    }
+    if (k % 1000 == 0) {
+      EXPECT_EQ(limited.planner.plan(queries[q][0], queries[q][1]).status, PlanStatus::kTimedOut);
+      // What the timed-out search left in its open list must not leak into the next plan.
+      const PlanResult near = limited.planner.plan(Cell{0, 0}, Cell{2, 0});
+      EXPECT_TRUE(near.ok());
+      EXPECT_EQ(near.cost, 2.0);
+      EXPECT_EQ(near.nodes_expanded, 2);
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+  // Down to (5, 10), one straight step past the wall end each side (no corner cutting), back up.
+  EXPECT_NEAR(first[0].cost, 13 + 9 * kSqrt2, 1e-9);
+}
+
 // Reference: Dijkstra over the same move rules, with the edge cost written out from the header's
 // formula (independently of the planner's precomputed table).
 double dijkstra(const ObstacleDistanceGrid& g, const AStarOptions& o, Cell s, Cell t) {
