@@ -19,9 +19,8 @@ constexpr int kDr[8] = {0, 1, 0, -1, 1, 1, -1, -1};
 // try a neighbour j that p reaches directly by an allowed move strictly cheaper than the
 // move k plus the move i -> j (or j == p): p was expanded before i, so j already holds a g at
 // most that, and the move from i could not improve it. kPruned[k][moves of p] is the mask of
-// i's moves to skip; k == 8 (the start, no parent) skips nothing. With uniform costs every such
-// direct move is cheaper; with obstacle penalties it may be dearer, so the cost-band search
-// checks each against the actual costs (AStarPlanner::band_prune_, built by setGrid()).
+// i's moves to skip; k == 8 (the start, no parent) skips nothing. Only for uniform costs: with
+// obstacle penalties the direct move may be dearer (then only the parent itself is skipped).
 // log2 of the open list's buckets per straight move (see setGrid()).
 constexpr int kBucketFraction = 9;
 
@@ -273,46 +272,6 @@ void AStarPlanner::setGrid(const ObstacleDistanceGrid& grid) {
       moves_[i] = m;
     }
   }
-
-  // Cost band: the pruning of the uniform-cost search, checked per cell against the actual
-  // integer move costs (static data, so computed once here): i reached from p by move k skips
-  // a neighbour j that p reaches directly by an allowed move costing no more than k then
-  // i -> j (then i cannot improve j's g), and always p itself.
-  band_prune_.clear();
-  if (!use_band_) return;
-  band_prune_.assign(n * 8, 0);
-  const uint64_t step_units[2] = {straight_units_, diag_units_};
-  auto move_cost = [&](int k, uint64_t qa, uint64_t qb) {
-    const uint64_t q = qa + qb;
-    return step_units[k >= 4] + (k >= 4 ? (q * diag_units_) >> unit_shift_ : q);
-  };
-  for (int row = 0; row < height_; ++row) {
-    for (int col = 0; col < width_; ++col) {
-      const size_t i = static_cast<size_t>(row) * width_ + col;
-      if (moves_[i] == 0) continue;
-      for (int k = 0; k < 8; ++k) {
-        const int pc = col - kDc[k];
-        const int pr = row - kDr[k];
-        uint8_t mask = kPrune.parent_only[k];
-        if (pc >= 0 && pr >= 0 && pc < width_ && pr < height_) {
-          const size_t pi = static_cast<size_t>(pr) * width_ + pc;
-          const uint8_t candidates = kPrune.mask[k][moves_[pi]] & moves_[i] & ~mask;
-          for (unsigned m = candidates; m != 0; m &= m - 1) {
-            const int d = __builtin_ctz(m);
-            const int x = kDc[k] + kDc[d];  // j relative to p: move e of p
-            const int y = kDr[k] + kDr[d];
-            int e = 0;
-            while (kDc[e] != x || kDr[e] != y) ++e;
-            const size_t ji = static_cast<size_t>(row + kDr[d]) * width_ + (col + kDc[d]);
-            const uint64_t direct = move_cost(e, q_[pi], q_[ji]);
-            const uint64_t via_i = move_cost(k, q_[pi], q_[i]) + move_cost(d, q_[i], q_[ji]);
-            if (direct <= via_i) mask |= static_cast<uint8_t>(1u << d);
-          }
-        }
-        band_prune_[i * 8 + k] = mask;
-      }
-    }
-  }
 }
 
 bool AStarPlanner::worldToCell(const WorldPoint& p, Cell* cell) const {
@@ -431,7 +390,6 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
   const uint32_t* const qs = q_.data();
   const uint8_t* const moves = moves_.data();
   uint8_t* const parent_move = parent_move_.data();
-  const uint8_t* const band_prune = band_prune_.data();
   int32_t offset[8];
   for (int k = 0; k < 8; ++k) offset[k] = kDr[k] * width_ + kDc[k];
   const uint64_t step[2] = {straight_units_, diag_units_};
@@ -470,7 +428,7 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
     const int from = parent_move[i];
     unsigned todo = moves[i];
     if (kBand) {
-      if (from < 8) todo &= ~static_cast<unsigned>(band_prune[static_cast<size_t>(i) * 8 + from]);
+      todo &= ~static_cast<unsigned>(kPrune.parent_only[from]);
     } else if (from < 8) {
       todo &= ~static_cast<unsigned>(kPrune.mask[from][moves[i - offset[from]]]);
     }

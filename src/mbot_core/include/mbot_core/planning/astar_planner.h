@@ -167,9 +167,6 @@ class AStarPlanner {
   std::vector<uint8_t> moves_;
   // Per cell: the move that reached it in the last search (parent = cell - offset of it).
   std::vector<uint8_t> parent_move_;
-  // Cost band only: per cell and incoming move k (8 bytes a cell), the moves not to try
-  // (see setGrid()); empty without a band.
-  std::vector<uint8_t> band_prune_;
   // Per cell: q (see above; read only in the cost-band search).
   std::vector<uint32_t> q_;
   // Per cell search state, 8 bytes: stamp << 48 | g. Valid only when the stamp is
