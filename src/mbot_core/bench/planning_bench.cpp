@@ -168,6 +168,17 @@ void BM_PlanGrid(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanGrid)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 
+// setGrid() (the per-cell move and pruning tables) with the default options on the maze.
+void BM_SetGrid(benchmark::State& state) {
+  const ObstacleDistanceGrid grid(mazeGrid(), mbot::planning::ObstacleDistanceOptions());
+  AStarPlanner planner{AStarOptions()};
+  for (auto _ : state) {
+    planner.setGrid(grid);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_SetGrid)->Unit(benchmark::kMicrosecond);
+
 void BM_DistanceGrid(benchmark::State& state) {
   const OccupancyMap m = mazeGrid();
   ObstacleDistanceGrid grid;
