@@ -3,9 +3,10 @@
 // digits). The data lives outside the repository in ../shared/datasets (see its README); the
 // tests skip when it is absent.
 //
-// Which scenarios: all 9730 of maze512-4-0 take minutes in a RelWithDebInfo build on the
-// project's 2-core machine (this test with MBOT_MOVINGAI_ALL=1: 296 s wall, 220 s CPU;
-// movingai_runner: 196-217 s of plan() time), far over a minute. So:
+// Which scenarios: all 9730 of maze512-4-0 took minutes in a RelWithDebInfo build on the
+// project's 2-core machine before the planner rework (this test with MBOT_MOVINGAI_ALL=1: 296 s
+// wall, 220 s CPU; movingai_runner: 196-217 s of plan() time; after it 36 s of plan() time,
+// the figures below shrank 4-7x likewise), still over half a minute. So:
 //   - Random512_10_0: ALL 1670 scenarios of random/random512-10-0, the map among the 10 whose
 //     full set is fastest (movingai_runner, two runs: 5.4-5.9 s of plan() time; the next
 //     are random512-25-0 12 s, 16room_000 18-22 s, random512-40-0 and 8room_000 ~24 s; the
