@@ -18,8 +18,9 @@
 // planning time per expansion (ns: summed time / summed expansions, a number comparable with
 // other planners' per-expansion costs), and the summed planning time (s).
 //
-// Exit code: 0 when every scenario was solved optimally, 1 when one was not or a map or
-// scenario file could not be read, 2 on a usage error.
+// Exit code: 0 when every scenario was answered correctly (solved optimally, or found
+// unreachable when its file says so), 1 when one was not or a map or scenario file could not
+// be read, 2 on a usage error.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
