@@ -3,9 +3,10 @@
 // digits). The data lives outside the repository in ../shared/datasets (see its README); the
 // tests skip when it is absent.
 //
-// Which scenarios: all 9730 of maze512-4-0 take minutes in a RelWithDebInfo build on the
-// project's 2-core machine (this test with MBOT_MOVINGAI_ALL=1: 296 s wall, 220 s CPU;
-// movingai_runner: 196-217 s of plan() time), far over a minute. So:
+// Which scenarios: all 9730 of maze512-4-0 took minutes in a RelWithDebInfo build on the
+// project's 2-core machine before the planner rework (this test with MBOT_MOVINGAI_ALL=1: 296 s
+// wall, 220 s CPU; movingai_runner: 196-217 s of plan() time; after it 36 s of plan() time,
+// the figures below shrank 4-7x likewise), still over half a minute. So:
 //   - Random512_10_0: ALL 1670 scenarios of random/random512-10-0, the map among the 10 whose
 //     full set is fastest (movingai_runner, two runs: 5.4-5.9 s of plan() time; the next
 //     are random512-25-0 12 s, 16room_000 18-22 s, random512-40-0 and 8room_000 ~24 s; the
@@ -29,12 +30,12 @@
 namespace mbot::planning {
 namespace {
 
-// .../src/mbot_core/test/this.cpp -> .../../shared/datasets/movingai (the project root's
-// sibling `shared`).
+// $MBOT_DATASETS/movingai, else .../src/mbot_core/test/this.cpp -> .../../shared/datasets/movingai
+// (the project root's sibling `shared`).
 std::string movingAiDir() {
   std::string path = __FILE__;
   for (int up = 0; up < 4; ++up) path = path.substr(0, path.find_last_of('/'));
-  return path + "/../shared/datasets/movingai";
+  return movingAiDatasetDir(path);
 }
 
 // Solves scenarios 0, stride, 2 stride, ... of `map_rel` (relative to movingAiDir()) and
@@ -64,6 +65,16 @@ void expectOptimal(const std::string& map_rel, size_t stride) {
   for (size_t i = 0; i < scen.size(); i += stride) {
     const MovingAiScenario& s = scen[i];
     const PlanResult r = planner.plan(s.start, s.goal);
+    if (isUnreachableScenario(s)) {  // none in these two files; the dao set has 173
+      const std::string problem = checkMovingAiResult(s, r);
+      if (!problem.empty()) {
+        ADD_FAILURE() << map_rel << " scenario " << i << ": " << problem;
+        if (++failures > 10) break;
+      } else {
+        ++solved;
+      }
+      continue;
+    }
     if (!r.ok()) {
       ADD_FAILURE() << map_rel << " scenario " << i << ": " << toString(r.status) << " "
                     << r.message;

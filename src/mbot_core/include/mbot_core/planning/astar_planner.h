@@ -16,8 +16,18 @@
 // and consistent and the returned path has minimum cost.
 // With cost_weight = 0 (or cost_band_m = 0) and min_clearance_m = 0 (pureGrid()) the cost is
 // the octile path length and the path is a shortest 8-connected path.
+//
+// How it is fast (README "Navigation and exploration" has the numbers): the search runs on
+// integer costs (2^24 units per straight move, so the path found is optimal within ~1e-7
+// relative of the double formula above, and PlanResult::cost is recomputed in double from it);
+// the open list is a circular bucket queue over the window of keys a consistent heuristic
+// allows (O(1) push and pop, ties to the newest entry); the per-cell state is 8 bytes (a
+// search stamp and g in one word, nothing cleared between plans) beside a static byte of
+// allowed moves; and a node does not retry the neighbours its parent reached more cheaply
+// (uniform costs) or the parent itself (cost band). A plan allocates only its result.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -106,6 +116,8 @@ class AStarPlanner {
   // the map, start impassable, goal impassable; start == goal gives kOk with a one-cell path.
   // Without a grid every cell is off the map. The node arrays are kept between calls: after
   // the first plan on a grid a plan allocates only its result (and the open list if it grows).
+  // Among equal-cost paths the one returned may differ from other planners' (ties go to the
+  // node pushed last).
   PlanResult plan(const Cell& start, const Cell& goal);
   // The same between world points (map frame, m), each taken to the cell containing it.
   PlanResult plan(const WorldPoint& start, const WorldPoint& goal);
@@ -115,14 +127,18 @@ class AStarPlanner {
   WorldPoint cellToWorld(const Cell& cell) const;
 
  private:
-  // 16 bytes. g only breaks ties between equal f (float is enough); a stale entry (its node
-  // reached again more cheaply) always pops after its node was closed, the heuristic being
-  // consistent, so no exact g is needed to detect it.
-  struct OpenEntry {
-    double f;
-    float g;
-    int32_t index;
-  };
+  // The search in fixed point: every cost is an integer number of "units", 2^unit_shift_ per
+  // straight move without penalty (unit_shift_ = 24 unless the map or the penalties are huge,
+  // see setGrid(): every path cost must fit 47 bits). A straight move costs straight_units_ +
+  // q(a) + q(b), a diagonal diag_units_ + ((q(a) + q(b)) * diag_units_ >> unit_shift_), with
+  // q = round(half penalty * 2^unit_shift_): each move within 1.5 units of its exact cost, so
+  // the path found is optimal within ~1e-7 relative, and the octile heuristic in the same
+  // integers (over the map's cheapest straight and diagonal moves) is exactly consistent,
+  // which the bucket queue below needs. PlanResult::cost is the returned path's cost
+  // recomputed in double from the header formula.
+  template <bool kBand>
+  void search(int32_t start_i, int32_t goal_i, int goal_col, int goal_row, int* expanded,
+              bool* found, bool* timed_out);
 
   PlanResult fail(PlanStatus status, const std::string& message) const;
 
@@ -134,25 +150,51 @@ class AStarPlanner {
   double origin_y_m_ = 0.0;
   double cos_yaw_ = 1.0;
   double sin_yaw_ = 0.0;
-  // Heuristic per cell of octile distance (m): resolution * (1 + the map's smallest penalty).
-  double heuristic_per_cell_m_ = 1.0;
+  bool use_band_ = false;
+  // row = (index * row_magic_) >> row_shift_ for every cell index (no division per expansion).
+  uint64_t row_magic_ = 1;
+  int row_shift_ = 0;  // some passable cell has a penalty > 0
+  int unit_shift_ = 24;
+  uint64_t straight_units_ = 0;  // one straight move without penalty
+  uint64_t diag_units_ = 0;      // round(sqrt 2 * straight_units_)
+  // Heuristic per cell of octile distance: the cheapest straight and diagonal move of the map.
+  uint64_t h_straight_ = 0;
+  uint64_t h_diag_ = 0;
   // Per cell: the obstacle penalty (>= 0), or a negative value when impassable.
   std::vector<float> penalty_;
-  // Per cell: the grid's static data (moves: bit k set when move k of plan() leads to a
-  // passable in-map cell without cutting a corner, 0 for impassable cells, so the search needs
-  // no bounds checks; half the penalty) and the search state, valid only when stamp is
-  // 2 * search_id_ (open) or 2 * search_id_ + 1 (closed), so nothing is cleared per plan. One
-  // 24-byte struct per cell: a neighbour costs one cache line.
-  struct Node {
-    double g;
-    int32_t parent;  // -1 for the start
-    uint32_t stamp;
-    float half_penalty;
-    uint8_t moves;
-  };
-  std::vector<Node> nodes_;
+  // Per cell: bit k set when move k leads to a passable in-map cell without cutting a corner
+  // (0 for impassable cells, so the search needs no bounds checks).
+  std::vector<uint8_t> moves_;
+  // Per cell: the move that reached it in the last search (parent = cell - offset of it).
+  std::vector<uint8_t> parent_move_;
+  // Per cell: q (see above; read only in the cost-band search).
+  std::vector<uint32_t> q_;
+  // Per cell search state, 8 bytes: stamp << 48 | g. Valid only when the stamp is
+  // 2 * search_id_ (open) or 2 * search_id_ + 1 (closed), so nothing is cleared per plan (all
+  // stamps are reset once every 32767 plans); older stamps are smaller, so "closed" is
+  // state >= the closed tag and "not yet reached in this search" state < the open tag.
+  std::vector<uint64_t> state_;
   uint32_t search_id_ = 0;
-  std::vector<OpenEntry> open_;
+
+  // Open list: a circular bucket queue over the keys f = g + h. With a consistent heuristic a
+  // pushed key lies in [last popped, last popped + window_units_) (the child of the node just
+  // popped costs at most one move more in g and one heuristic move more in h), so
+  // buckets_.size() buckets of 2^bucket_shift_ units each (together wider than the window) hold
+  // every open key without two ranges sharing a bucket. The bucket of the last popped key
+  // (the current one) is kept sorted (key descending, push order kept among equal keys) and
+  // popped from the back: exact minimum first, ties to the newest entry (the deeper node); an entry
+  // for a later bucket is only appended, and its bucket is sorted when it becomes the current one.
+  // Stale entries (a node reached again more cheaply) are dropped when popped: their node is
+  // closed by then.
+  struct OpenEntry {
+    uint64_t key;
+    int32_t index;
+  };
+  std::vector<std::vector<OpenEntry>> buckets_;
+  std::vector<OpenEntry> scratch_;     // for sorting a bucket
+  std::vector<uint64_t> bucket_bits_;  // bit b set: bucket b (not the current one) not empty
+  int bucket_shift_ = 0;
+  uint64_t window_units_ = 0;
 };
 
 }  // namespace mbot::planning
