@@ -377,7 +377,7 @@ TEST(PlanningAStar, RejectsBadOptions) {
 // than two stamp wrap-arounds keep giving the first answers.
 TEST(PlanningAStar, ManyInterleavedPlansKeepTheirAnswersAcrossStampWrapArounds) {
   OccupancyMap m = drawMap(std::vector<std::string>(12, std::string(12, '.')));
-  for (int row = 0; row < 10; ++row) m.cells[row * 12 + 6] = mapping::kOccupiedCell;
+  for (int row = 0; row < 10; ++row) m.cells[row * 12 + 6] = common::kOccupiedCell;
   PlannerFixture f(m);
   AStarOptions o = AStarOptions::pureGrid();
   o.max_expansions = 5;
