@@ -116,6 +116,75 @@ TEST(ScanMatcher, AWrongPlaceScoresBelowTheAcceptanceThreshold) {
   EXPECT_LT(gated.score, threshold);
 }
 
+// The continuous fit recovers a sub-cell offset the 5 cm grid cannot: two scans 17 mm / 23 mm /
+// 0.2 deg apart (less than a cell), reference thinned to 5 cm as the back end keeps it.
+TEST(ScanMatcher, RefineRecoversASubCellOffset) {
+  const sim::World world = test_worlds::loopHall();
+  std::mt19937_64 rng(11);
+  const Pose2D a{3.0, 3.0, 0.1};
+  const Pose2D b{3.017, 2.977, 0.1035};
+  const LaserRays ra = test_worlds::castScan(world, a, 10.0, 0.002, rng);
+  const LaserRays rb = test_worlds::castScan(world, b, 10.0, 0.002, rng);
+  ScanMatcher m({});
+  m.setReference(thinPoints(test_worlds::hitPoints(ra), 0.05));
+  const Pose2D truth = geometry::between(a, b);
+  const std::vector<Point2> query = thinPoints(test_worlds::hitPoints(rb), 0.05);
+  const MatchResult grid = m.match(query, {0, 0, 0}, {0.3, 0.1}, 0.0);
+  ASSERT_TRUE(grid.valid);
+  const RefineResult fit = m.refine(query, grid.pose);
+  ASSERT_TRUE(fit.valid);
+  EXPECT_GT(fit.inlier_fraction, 0.8);
+  const double grid_err = std::hypot(grid.pose.x - truth.x, grid.pose.y - truth.y);
+  const double fit_err = std::hypot(fit.pose.x - truth.x, fit.pose.y - truth.y);
+  EXPECT_LT(fit_err, 0.004) << "grid's error " << grid_err;
+  EXPECT_NEAR(geometry::angleDiff(fit.pose.theta, truth.theta), 0.0, 0.001);
+  // From the zero guess (the sub-cell offset itself) too.
+  const RefineResult from_zero = m.refine(query, {0, 0, 0});
+  ASSERT_TRUE(from_zero.valid);
+  EXPECT_NEAR(from_zero.pose.x, truth.x, 0.004);
+  EXPECT_NEAR(from_zero.pose.y, truth.y, 0.004);
+  EXPECT_LT(fit.rms_m, 0.01);
+}
+
+// A featureless corridor (two long parallel walls along x): the fit pins y and theta but not x,
+// and its covariance says so.
+TEST(ScanMatcher, RefineCovarianceIsLargeAlongACorridor) {
+  std::vector<Point2> walls;
+  for (int i = 0; i <= 200; ++i) {
+    walls.push_back({-5.0 + 0.05 * i, -1.0});
+    walls.push_back({-5.0 + 0.05 * i, 1.0});
+  }
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> noise(0.0, 0.005);
+  std::vector<Point2> query;
+  for (int i = 0; i <= 120; ++i) {  // the middle 6 m, seen from (0.0, 0.02)
+    query.push_back({-3.0 + 0.05 * i, -1.02 + noise(rng)});
+    query.push_back({-3.0 + 0.05 * i, 0.98 + noise(rng)});
+  }
+  ScanMatcher m({});
+  m.setReference(walls);
+  const RefineResult fit = m.refine(query, {0.01, 0.0, 0.0});
+  ASSERT_TRUE(fit.valid);
+  EXPECT_NEAR(fit.pose.y, 0.02, 0.003);
+  EXPECT_NEAR(fit.pose.theta, 0.0, 0.002);
+  EXPECT_GT(fit.covariance(0, 0), 100.0 * fit.covariance(1, 1));
+}
+
+TEST(ScanMatcher, RefineWithoutReferenceOrPointsIsInvalid) {
+  ScanMatcher m({});
+  EXPECT_FALSE(m.refine({{1, 1}}, {}).valid);
+  m.setReference({{1, 1}, {1, 1.05}, {1, 1.1}});
+  EXPECT_FALSE(m.refine({}, {}).valid);
+  EXPECT_FALSE(m.refine({{1, 1}}, {NAN, 0, 0}).valid);
+  // Everything out of reach: no pairs.
+  const RefineResult far = m.refine({{1, 1}, {1, 1.05}, {1, 1.1}}, {5, 5, 0});
+  EXPECT_FALSE(far.valid);
+  EXPECT_DOUBLE_EQ(far.pose.x, 5.0);
+  RefineOptions bad;
+  bad.huber_m = 0.0;
+  EXPECT_NE(bad.validate("r.").find("r.huber_m"), std::string::npos);
+}
+
 TEST(ScanMatcher, ThinPointsKeepsOnePerCell) {
   const auto out = thinPoints({{0.01, 0.01}, {0.02, 0.03}, {0.2, 0.0}, {-0.01, 0.0}}, 0.1);
   EXPECT_EQ(out.size(), 3u);

@@ -443,6 +443,17 @@ bool setGraphOptions(const std::map<std::string, std::string>& sets,
       {"matcher_resolution_m", &o->matcher.resolution_m},
       {"matcher_sigma_m", &o->matcher.sigma_m},
       {"matcher_angle_step_rad", &o->matcher.angle_step_rad},
+      {"matcher_normal_radius_m", &o->matcher.normal_radius_m},
+      {"refine_min_inliers", &o->refine_min_inliers},
+      {"local_agree_xy_m", &o->local_agree_xy_m},
+      {"local_fuse_gate", &o->local_fuse_gate},
+      {"local_agree_theta_rad", &o->local_agree_theta_rad},
+      {"refiner_point_weight", &o->refiner.point_weight},
+      {"fit_covariance_scale", &o->fit_covariance_scale},
+      {"fit_sigma_min_xy_m", &o->fit_sigma_min_xy_m},
+      {"fit_sigma_min_theta_rad", &o->fit_sigma_min_theta_rad},
+      {"refiner_max_correspondence_m", &o->refiner.max_correspondence_m},
+      {"refiner_huber_m", &o->refiner.huber_m},
       {"loss_scale", &o->optimizer.loss_scale},
       {"initial_loss_scale", &o->optimizer.initial_loss_scale}};
   std::map<std::string, int*> ints = {{"local_match_keyframes", &o->local_match_keyframes},
@@ -452,19 +463,22 @@ bool setGraphOptions(const std::map<std::string, std::string>& sets,
                                       {"query_keyframes", &o->query_keyframes},
                                       {"optimize_every_keyframes", &o->optimize_every_keyframes},
                                       {"matcher_coarse_factor", &o->matcher.coarse_factor},
-                                      {"max_iterations", &o->optimizer.max_iterations}};
+                                      {"max_iterations", &o->optimizer.max_iterations},
+                                      {"refiner_max_iterations", &o->refiner.max_iterations}};
   for (const auto& kv : sets) {
     const std::string& key = kv.first;
     char* end = nullptr;
-    if (key == "loop_closure" || key == "local_match" || key == "local_use_odometry") {
+    const std::map<std::string, bool*> flags = {{"loop_closure", &o->loop_closure},
+                                                {"local_match", &o->local_match},
+                                                {"local_use_odometry", &o->local_use_odometry},
+                                                {"refine", &o->refine},
+                                                {"loop_add_agreeing", &o->loop_add_agreeing}};
+    if (flags.count(key)) {
       if (kv.second != "true" && kv.second != "false") {
         *error = "--graph-set " + key + " wants true or false";
         return false;
       }
-      bool* flag = key == "loop_closure"  ? &o->loop_closure
-                   : key == "local_match" ? &o->local_match
-                                          : &o->local_use_odometry;
-      *flag = kv.second == "true";
+      *flags.at(key) = kv.second == "true";
     } else if (doubles.count(key)) {
       *doubles[key] = std::strtod(kv.second.c_str(), &end);
     } else if (ints.count(key)) {
@@ -816,12 +830,15 @@ int run(const Args& args) {
     graph_json << "{\n  \"keyframes\": " << st.keyframes
                << ",\n  \"local_matches\": " << st.local_matches
                << ",\n  \"local_fallbacks\": " << st.local_fallbacks
+               << ",\n  \"local_agreeing\": " << st.local_agreeing
+               << ",\n  \"local_fused\": " << st.local_fused
                << ",\n  \"local_wall_s\": " << jsonNumber(st.local_wall_s)
                << ",\n  \"loop_tries\": " << st.loop_tries
                << ",\n  \"closures\": " << st.closures_accepted
                << ",\n  \"closures_removed\": " << st.closures_removed
                << ",\n  \"closures_ambiguous\": " << st.closures_ambiguous
                << ",\n  \"closures_agreeing\": " << st.closures_agreeing
+               << ",\n  \"refinements\": " << st.refinements
                << ",\n  \"optimizations\": " << st.optimizations
                << ",\n  \"match_wall_s\": " << jsonNumber(st.match_wall_s)
                << ",\n  \"optimize_wall_s\": " << jsonNumber(st.optimize_wall_s)

@@ -1,5 +1,7 @@
 #include "mbot_core/slam/pose_graph_backend.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -31,6 +33,19 @@ ScanMatcherOptions localMatcherOptions(const PoseGraphBackendOptions& o) {
   return m;
 }
 
+// The information of a refined fit: its covariance scaled, every sigma at least the minimum
+// (a floor added to the covariance) and at most the fixed sigma (its information added).
+Eigen::Matrix3d fitInformation(const RefineResult& fit, const PoseGraphBackendOptions& o,
+                               double max_sigma_xy, double max_sigma_theta) {
+  Eigen::Matrix3d cov = o.fit_covariance_scale * fit.covariance;
+  cov.diagonal() += Eigen::Vector3d(o.fit_sigma_min_xy_m * o.fit_sigma_min_xy_m,
+                                    o.fit_sigma_min_xy_m * o.fit_sigma_min_xy_m,
+                                    o.fit_sigma_min_theta_rad * o.fit_sigma_min_theta_rad);
+  Eigen::Matrix3d info = cov.inverse();
+  info += diagonalInformation(max_sigma_xy, max_sigma_theta);
+  return 0.5 * (info + info.transpose());
+}
+
 double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -59,6 +74,9 @@ std::string PoseGraphBackendOptions::validate(const std::string& prefix) const {
   if (!pos(local_ambiguity_xy_m)) return prefix + "local_ambiguity_xy_m must be > 0";
   if (!nonneg(local_ambiguity_theta_rad)) return prefix + "local_ambiguity_theta_rad must be >= 0";
   if (!nonneg(local_override_margin)) return prefix + "local_override_margin must be >= 0";
+  if (!nonneg(local_agree_xy_m)) return prefix + "local_agree_xy_m must be >= 0";
+  if (!nonneg(local_fuse_gate)) return prefix + "local_fuse_gate must be >= 0";
+  if (!nonneg(local_agree_theta_rad)) return prefix + "local_agree_theta_rad must be >= 0";
   if (!nonneg(local_query_spacing_m)) return prefix + "local_query_spacing_m must be >= 0";
   if (!pos(local_sigma_xy_m)) return prefix + "local_sigma_xy_m must be > 0";
   if (!pos(local_sigma_theta_rad)) return prefix + "local_sigma_theta_rad must be > 0";
@@ -88,7 +106,15 @@ std::string PoseGraphBackendOptions::validate(const std::string& prefix) const {
   if (!pos(loop_sigma_theta_rad)) return prefix + "loop_sigma_theta_rad must be > 0";
   if (!pos(loop_max_error_sigmas)) return prefix + "loop_max_error_sigmas must be > 0";
   if (optimize_every_keyframes < 1) return prefix + "optimize_every_keyframes must be >= 1";
-  std::string e = matcher.validate(prefix + "matcher.");
+  if (!(refine_min_inliers >= 0.0 && refine_min_inliers <= 1.0)) {
+    return prefix + "refine_min_inliers must be in [0, 1]";
+  }
+  if (!nonneg(fit_covariance_scale)) return prefix + "fit_covariance_scale must be >= 0";
+  if (!pos(fit_sigma_min_xy_m)) return prefix + "fit_sigma_min_xy_m must be > 0";
+  if (!pos(fit_sigma_min_theta_rad)) return prefix + "fit_sigma_min_theta_rad must be > 0";
+  std::string e = refiner.validate(prefix + "refiner.");
+  if (!e.empty()) return e;
+  e = matcher.validate(prefix + "matcher.");
   if (!e.empty()) return e;
   return optimizer.validate(prefix + "optimizer.");
 }
@@ -162,6 +188,8 @@ void PoseGraphBackend::addKeyframe(double stamp_s, const Pose2D& frontend_pose,
                  options_.odom_sigma_theta_per_rad * std::abs(d.theta) +
                  options_.odom_sigma_theta_per_m * dist;
     Pose2D z = d;
+    Eigen::Matrix3d info;
+    bool have_info = false;
     if (options_.local_match && !kf.points.empty()) {
       const auto start = std::chrono::steady_clock::now();
       local_matcher_.setReference(submapPoints(prev, options_.local_match_keyframes - 1, 0));
@@ -189,10 +217,44 @@ void PoseGraphBackend::addKeyframe(double stamp_s, const Pose2D& frontend_pose,
           (options_.local_min_margin <= 0.0 ||
            r.score - r.second_score >= options_.local_min_margin) &&
           r.score > local_matcher_.score(query, d) + options_.local_override_margin) {
+        const double fe_sxy = sxy, fe_sth = sth;  // the front end's
         z = r.pose;
         sxy = options_.local_sigma_xy_m;
         sth = options_.local_sigma_theta_rad;
+        info = diagonalInformation(sxy, sth);
+        have_info = true;
         ++stats_.local_matches;
+        if (options_.refine) {
+          const RefineResult fit = local_matcher_.refine(kf.points, r.pose, options_.refiner);
+          if (fit.valid && fit.inlier_fraction >= options_.refine_min_inliers) {
+            z = fit.pose;
+            ++stats_.refinements;
+            if (options_.fit_covariance_scale > 0.0) info = fitInformation(fit, options_, sxy, sth);
+          }
+        }
+        const Pose2D apart = between(d, z);
+        if (std::hypot(apart.x, apart.y) <= options_.local_agree_xy_m &&
+            std::abs(apart.theta) <= options_.local_agree_theta_rad) {
+          z = d;  // the front end agrees: its motion and its sigma
+          info = diagonalInformation(fe_sxy, fe_sth);
+          --stats_.local_matches;
+          ++stats_.local_agreeing;
+        } else if (options_.local_fuse_gate > 0.0) {
+          // Both are measurements of the same motion (in prev's frame): where they agree
+          // within the gate (Mahalanobis, their covariances summed), the information-weighted
+          // mean; else (a front-end jump) the match alone.
+          const Eigen::Matrix3d info_fe = diagonalInformation(fe_sxy, fe_sth);
+          const Eigen::Vector3d diff(z.x - d.x, z.y - d.y, geometry::angleDiff(z.theta, d.theta));
+          const Eigen::Matrix3d sum_cov = info_fe.inverse() + info.inverse();
+          const double m2 = diff.dot(sum_cov.ldlt().solve(diff));
+          if (m2 <= options_.local_fuse_gate * options_.local_fuse_gate) {
+            const Eigen::Matrix3d fused = info_fe + info;
+            const Eigen::Vector3d step = fused.ldlt().solve(info * diff);
+            z = Pose2D{d.x + step.x(), d.y + step.y(), geometry::wrapAngle(d.theta + step.z())};
+            info = 0.5 * (fused + fused.transpose());
+            ++stats_.local_fused;
+          }
+        }
       } else {
         ++stats_.local_fallbacks;
       }
@@ -203,7 +265,7 @@ void PoseGraphBackend::addKeyframe(double stamp_s, const Pose2D& frontend_pose,
     e.from = prev;
     e.to = node;
     e.measurement = z;
-    e.information = diagonalInformation(sxy, sth);
+    e.information = have_info ? info : diagonalInformation(sxy, sth);
     e.robust = false;
     graph_.addEdge(e);
     is_closure_.push_back(0);
@@ -275,28 +337,48 @@ PoseGraphBackend::MatchOutcome PoseGraphBackend::matchCandidate(int j, int k, do
   window.second_exclusion_xy_m = options_.loop_ambiguity_xy_m;
   window.second_exclusion_theta_rad = options_.loop_ambiguity_theta_rad;
   const MatchResult r = matcher_.match(query, guess, window, options_.loop_min_score);
-  stats_.match_wall_s += seconds(start);
-  if (!r.valid || r.score < options_.loop_min_score) return MatchOutcome::kRejected;
+  if (!r.valid || r.score < options_.loop_min_score) {
+    stats_.match_wall_s += seconds(start);
+    return MatchOutcome::kRejected;
+  }
   if (r.score - r.second_score < options_.loop_min_margin) {
+    stats_.match_wall_s += seconds(start);
     ++stats_.closures_ambiguous;
     return MatchOutcome::kRejected;
   }
-  const Pose2D disagreement = between(guess, r.pose);
-  if (std::hypot(disagreement.x, disagreement.y) <= options_.loop_agree_xy_m &&
-      std::abs(disagreement.theta) <= options_.loop_agree_theta_rad) {
+  Pose2D z = r.pose;
+  Eigen::Matrix3d info =
+      diagonalInformation(options_.loop_sigma_xy_m, options_.loop_sigma_theta_rad);
+  if (options_.refine) {
+    const RefineResult fit = matcher_.refine(query, r.pose, options_.refiner);
+    if (fit.valid && fit.inlier_fraction >= options_.refine_min_inliers) {
+      z = fit.pose;
+      ++stats_.refinements;
+      if (options_.fit_covariance_scale > 0.0) {
+        info =
+            fitInformation(fit, options_, options_.loop_sigma_xy_m, options_.loop_sigma_theta_rad);
+      }
+    }
+  }
+  stats_.match_wall_s += seconds(start);
+  const Pose2D disagreement = between(guess, z);
+  const bool agrees = std::hypot(disagreement.x, disagreement.y) <= options_.loop_agree_xy_m &&
+                      std::abs(disagreement.theta) <= options_.loop_agree_theta_rad;
+  if (agrees) {
     ++stats_.closures_agreeing;
-    return MatchOutcome::kAgreeing;
+    if (!options_.loop_add_agreeing) return MatchOutcome::kAgreeing;
   }
   PoseGraphEdge e;
   e.from = j;
   e.to = k;
-  e.measurement = r.pose;
-  e.information = diagonalInformation(options_.loop_sigma_xy_m, options_.loop_sigma_theta_rad);
+  e.measurement = z;
+  e.information = info;
   e.robust = true;
   if (!graph_.addEdge(e)) return MatchOutcome::kRejected;
   is_closure_.push_back(1);
   ++stats_.closures_accepted;
-  return MatchOutcome::kAdded;
+  // An agreeing closure needs no optimisation of its own (the graph is consistent there).
+  return agrees ? MatchOutcome::kAgreeing : MatchOutcome::kAdded;
 }
 
 void PoseGraphBackend::optimize(BackendStep* step) {

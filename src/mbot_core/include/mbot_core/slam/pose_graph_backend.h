@@ -81,10 +81,20 @@ struct PoseGraphBackendOptions {
   double local_min_margin = 0.0;           // >= 0 (0: off)
   double local_ambiguity_xy_m = 0.2;       // > 0
   double local_ambiguity_theta_rad = 0.1;  // >= 0
-  bool local_use_odometry = true;          // search around the odometry's motion too
-  double local_query_spacing_m = 0.1;      // thinning of the query points, >= 0
-  double local_sigma_xy_m = 0.02;          // > 0
-  double local_sigma_theta_rad = 0.005;    // > 0
+  // A (refined) local match that agrees with the front end's motion to within these keeps the
+  // front end's motion and sigma: the match is there to catch the front end's jumps, and where
+  // there is none a map-referenced particle filter is locally finer than a chain of
+  // scan-to-submap matches (whose errors add up). 0: off (the match always replaces it).
+  double local_agree_xy_m = 0.0;       // >= 0
+  double local_agree_theta_rad = 0.0;  // >= 0
+  // > 0: a (refined) local match whose difference from the front end's motion is within this
+  // many sigmas (Mahalanobis, both covariances) is fused with it (information-weighted mean,
+  // informations added); beyond, the match alone (a front-end jump). 0: the match alone.
+  double local_fuse_gate = 0.0;
+  bool local_use_odometry = true;        // search around the odometry's motion too
+  double local_query_spacing_m = 0.1;    // thinning of the query points, >= 0
+  double local_sigma_xy_m = 0.02;        // > 0
+  double local_sigma_theta_rad = 0.005;  // > 0
 
   bool loop_closure = true;
   int loop_check_every = 2;        // keyframes, >= 1
@@ -112,6 +122,23 @@ struct PoseGraphBackendOptions {
   double loop_sigma_theta_rad = 0.05;      // > 0
   double loop_max_error_sigmas = 6.0;      // > 0
   int optimize_every_keyframes = 5;        // >= 1
+
+  // Continuous refinement (ScanMatcher::refine) of every match after the branch and bound:
+  // the edge gets the refined pose instead of the grid's.
+  bool refine = true;
+  RefineOptions refiner;
+  // A refined fit is used only when it pairs at least this fraction of the query points, in
+  // [0, 1]; else the grid's pose is kept.
+  double refine_min_inliers = 0.5;
+  // > 0: edges refined by a fit get its covariance (ScanMatcher::refine) times this, each
+  // direction's sigma clamped to at least the *_min below and at most the fixed sigma above
+  // (local_sigma_*, loop_sigma_*); 0: the fixed sigmas.
+  double fit_covariance_scale = 0.0;
+  double fit_sigma_min_xy_m = 0.002;        // > 0
+  double fit_sigma_min_theta_rad = 0.0005;  // > 0
+  // Verified closures that agree with the estimate (loop_agree_*) are added too (else only
+  // counted): more constraints where the graph is already right.
+  bool loop_add_agreeing = false;
   ScanMatcherOptions matcher;
   PoseGraphOptimizerOptions optimizer;
 
@@ -141,12 +168,16 @@ struct BackendStats {
   int keyframes = 0;
   int local_matches = 0;      // front-end edges replaced by a local match
   int local_fallbacks = 0;    // no clearly better local match: the front end's edge kept
+  int local_agreeing = 0;     // the match agreed with the front end (local_agree_*): kept
+  int local_fused = 0;        // the match fused with the front end's motion (local_fuse_gate)
   double local_wall_s = 0.0;  // time spent in local matching
   int loop_tries = 0;         // candidate matches run
   int closures_accepted = 0;  // currently in the graph
   int closures_removed = 0;
   int closures_ambiguous = 0;  // matches refused: another place in the window fit as well
-  int closures_agreeing = 0;   // verified matches not added: the estimate already agreed
+  int closures_agreeing = 0;   // verified matches that agreed with the estimate (added only
+                               // with loop_add_agreeing)
+  int refinements = 0;         // matches refined by the continuous fit
   int optimizations = 0;
   double match_wall_s = 0.0;     // time spent matching (for the offline tools' tables)
   double optimize_wall_s = 0.0;  // time spent in Ceres

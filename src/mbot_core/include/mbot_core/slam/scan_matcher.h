@@ -15,8 +15,17 @@
 // block of translations bounds the fine score of each of them; blocks are expanded best bound
 // first and the search stops when no remaining bound beats the best fine score. The best pose
 // is then refined below the grid step (bilinear scores, shrinking steps).
+//
+// refine() then fits the pose continuously (Gauss-Newton, Eigen only): every query point is
+// paired with the nearest reference point (a per-cell nearest-point index built with the score
+// grid) and its residual is the distance to the reference's local line (normal from the
+// reference points within normal_radius_m; point-to-point where they form no line), under a
+// Huber weight. It is not bound to the grid: on clean scans it recovers the pose to millimetres
+// where the grid's cells are 5 cm. Its Gauss-Newton Hessian gives the fit's covariance: large
+// along a featureless corridor, small across it.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
@@ -35,6 +44,8 @@ struct ScanMatcherOptions {
   int coarse_factor = 8;       // coarse block edge in fine cells, >= 1
   // Angular step (rad); 0 = automatic: the farthest query point moves about one cell.
   double angle_step_rad = 0.0;
+  // refine(): reference normals from the points within this radius, > 0.
+  double normal_radius_m = 0.15;
   // Empty when valid, else a message naming the first bad field (prefix + field name).
   std::string validate(const std::string& prefix = "") const;
 };
@@ -59,6 +70,29 @@ struct MatchResult {
   double second_score = 0.0;
 };
 
+struct RefineOptions {
+  int max_iterations = 15;             // >= 1
+  double max_correspondence_m = 0.15;  // pairs farther apart are ignored, > 0
+  double huber_m = 0.02;               // residuals beyond this weigh less (Huber), > 0
+  // Weight of the point-to-point pairs (reference points with no line around them) relative
+  // to the point-to-line ones, [0, 1].
+  double point_weight = 0.1;
+  // Empty when valid, else a message naming the first bad field (prefix + field name).
+  std::string validate(const std::string& prefix = "") const;
+};
+
+struct RefineResult {
+  bool valid = false;     // enough pairs for a well-posed fit (else pose = the initial pose)
+  geometry::Pose2D pose;  // refined pose of the query body frame in the reference frame
+  // Covariance of (x, y, theta) (reference frame): residual variance * inverse Hessian. The
+  // pairs are not independent, so it is optimistic in scale but right in shape.
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
+  int pairs = 0;                 // query points paired at the end
+  double rms_m = 0.0;            // weighted RMS of the residuals at the end
+  double inlier_fraction = 0.0;  // pairs / query points
+  int iterations = 0;
+};
+
 class ScanMatcher {
  public:
   // `options` must be valid; throws std::invalid_argument with validate()'s message otherwise.
@@ -80,6 +114,10 @@ class ScanMatcher {
   MatchResult match(const std::vector<Point2>& query, const geometry::Pose2D& guess,
                     const SearchWindow& window, double min_score = 0.0) const;
 
+  // Continuous refinement of `initial` (see the file comment). Needs a reference.
+  RefineResult refine(const std::vector<Point2>& query, const geometry::Pose2D& initial,
+                      const RefineOptions& options = {}) const;
+
  private:
   float fine(int col, int row) const {
     return (col >= 0 && row >= 0 && col < width_ && row < height_) ? fine_[row * width_ + col]
@@ -90,6 +128,7 @@ class ScanMatcher {
                                                                    : 0.0f;
   }
   double bilinear(double x, double y) const;
+  void computeNormals();
 
   const ScanMatcherOptions options_;
   double origin_x_ = 0.0;  // world position of cell (0, 0)'s lower-left corner
@@ -98,6 +137,9 @@ class ScanMatcher {
   int height_ = 0;
   std::vector<float> fine_;
   std::vector<float> coarse_;
+  std::vector<Point2> ref_points_;   // finite reference points
+  std::vector<Point2> ref_normals_;  // unit normal, or (0, 0) where the points form no line
+  std::vector<int> nearest_;         // per fine cell: nearest reference point, -1 beyond 3 sigma
 };
 
 // Keeps at most one point per square cell of `spacing_m` (the first one seen), for cheaper
