@@ -61,6 +61,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/slam_node.test DEPENDENCIES mbot_slam)
   # A real log: Freiburg 079 with noisy odometry (skipped without ../shared/datasets).
   add_rostest(test/freiburg.test DEPENDENCIES slam_offline)
+  # A raw real log at building scale: MIT-CSAIL with its own odometry, the pose-graph back end
+  # against the corrected log (skipped without ../shared/datasets).
+  add_rostest(test/csail_graph.test DEPENDENCIES slam_offline)
   # map_server and map_saver on the maze world: /map, /map_metadata, static_map, saved files
   # loading back in map_server and in localization mode, bad files and arguments.
   add_rostest(test/map_server.test DEPENDENCIES map_server map_saver mbot_slam)

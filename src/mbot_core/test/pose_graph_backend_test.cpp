@@ -217,3 +217,111 @@ TEST(PoseGraphBackend, LocalMatchKeepsAFrontEndJumpOutOfTheTrajectory) {
 
 }  // namespace
 }  // namespace mbot::slam
+
+namespace mbot::slam {
+namespace {
+
+TEST(PoseGraphBackend, ValidateNamesTheRefinementFields) {
+  PoseGraphBackendOptions o;
+  o.refine_min_inliers = 1.5;
+  EXPECT_NE(o.validate("g.").find("g.refine_min_inliers"), std::string::npos);
+  o = {};
+  o.fit_covariance_scale = -1;
+  EXPECT_NE(o.validate().find("fit_covariance_scale"), std::string::npos);
+  o = {};
+  o.fit_sigma_min_xy_m = 0;
+  EXPECT_NE(o.validate().find("fit_sigma_min_xy_m"), std::string::npos);
+  o = {};
+  o.local_fuse_gate = -1;
+  EXPECT_NE(o.validate().find("local_fuse_gate"), std::string::npos);
+  o = {};
+  o.local_agree_xy_m = NAN;
+  EXPECT_NE(o.validate().find("local_agree_xy_m"), std::string::npos);
+  o = {};
+  o.local_keep_rms_ratio = -0.1;
+  EXPECT_NE(o.validate().find("local_keep_rms_ratio"), std::string::npos);
+  o = {};
+  o.refiner.max_iterations = 0;
+  EXPECT_NE(o.validate("g.").find("g.refiner.max_iterations"), std::string::npos);
+  o = {};
+  o.matcher.normal_radius_m = 0;
+  EXPECT_NE(o.validate().find("matcher.normal_radius_m"), std::string::npos);
+  EXPECT_THROW(PoseGraphBackend{o}, std::invalid_argument);
+}
+
+// A front end with a sub-cell error on every step (2 mm sideways, 1 mrad, the grid's cell is
+// 5 cm): the refined local matches take it out, the grid's alone cannot (they stay within a
+// few millimetres of a cell-sized lattice and so do not beat the front end).
+TEST(PoseGraphBackend, RefinedLocalMatchesRemoveASubCellDrift) {
+  const LoopRun run = driveLoop(0.0, 12);
+  const size_t n = 140;
+  std::vector<Pose2D> fe(n);
+  fe[0] = run.truth[0];
+  for (size_t i = 1; i < n; ++i) {
+    Pose2D d = between(run.truth[i - 1], run.truth[i]);
+    d.y += 0.002;
+    d.theta += 0.001;
+    fe[i] = compose(fe[i - 1], d);
+  }
+  auto worst_error = [&](bool refine) {
+    PoseGraphBackendOptions o;
+    o.loop_closure = false;
+    o.refine = refine;
+    o.keyframe_min_dist_m = 0.1;
+    PoseGraphBackend backend(o);
+    for (size_t i = 0; i < n; ++i) backend.addScan(0.1 * i, fe[i], run.scans[i]);
+    const auto traj = backend.trajectory();
+    double worst = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      worst = std::max(
+          worst, std::hypot(traj[i].pose.x - run.truth[i].x, traj[i].pose.y - run.truth[i].y));
+    }
+    if (refine) {
+      EXPECT_GT(backend.stats().refinements, static_cast<int>(n) / 2);
+    }
+    return worst;
+  };
+  double drift = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    drift = std::max(drift, std::hypot(fe[i].x - run.truth[i].x, fe[i].y - run.truth[i].y));
+  }
+  const double refined = worst_error(true);
+  ASSERT_GT(drift, 0.3);
+  EXPECT_LT(refined, 0.1 * drift) << "front end " << drift;
+  EXPECT_LT(refined, 0.03);
+}
+
+// With loop_add_agreeing, a closure the estimate already agrees with is added to the graph
+// (counted as agreeing too); without, it is only counted.
+TEST(PoseGraphBackend, AgreeingClosuresAreAddedWhenAsked) {
+  const LoopRun run = driveLoop(0.0, 13);  // the truth as the front end: every closure agrees
+  for (bool add : {false, true}) {
+    PoseGraphBackendOptions o;
+    o.loop_add_agreeing = add;
+    PoseGraphBackend backend(o);
+    for (size_t i = 0; i < run.truth.size(); ++i) {
+      backend.addScan(0.1 * i, run.truth[i], run.scans[i]);
+    }
+    backend.finish();
+    const BackendStats& st = backend.stats();
+    EXPECT_GT(st.closures_agreeing, 0) << "add " << add;
+    if (add) {
+      EXPECT_EQ(st.closures_accepted, static_cast<int>(backend.closures().size()));
+      EXPECT_GE(st.closures_accepted, st.closures_agreeing);
+      EXPECT_GT(st.closures_accepted, 0);
+    } else {
+      EXPECT_EQ(st.closures_accepted, 0);
+    }
+    // Either way the trajectory stays on the truth.
+    const auto traj = backend.trajectory();
+    double worst = 0.0;
+    for (size_t i = 0; i < traj.size(); ++i) {
+      worst = std::max(
+          worst, std::hypot(traj[i].pose.x - run.truth[i].x, traj[i].pose.y - run.truth[i].y));
+    }
+    EXPECT_LT(worst, 0.05) << "add " << add;
+  }
+}
+
+}  // namespace
+}  // namespace mbot::slam

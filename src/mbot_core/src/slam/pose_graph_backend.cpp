@@ -76,6 +76,7 @@ std::string PoseGraphBackendOptions::validate(const std::string& prefix) const {
   if (!nonneg(local_override_margin)) return prefix + "local_override_margin must be >= 0";
   if (!nonneg(local_agree_xy_m)) return prefix + "local_agree_xy_m must be >= 0";
   if (!nonneg(local_fuse_gate)) return prefix + "local_fuse_gate must be >= 0";
+  if (!nonneg(local_keep_rms_ratio)) return prefix + "local_keep_rms_ratio must be >= 0";
   if (!nonneg(local_agree_theta_rad)) return prefix + "local_agree_theta_rad must be >= 0";
   if (!nonneg(local_query_spacing_m)) return prefix + "local_query_spacing_m must be >= 0";
   if (!pos(local_sigma_xy_m)) return prefix + "local_sigma_xy_m must be > 0";
@@ -218,6 +219,7 @@ void PoseGraphBackend::addKeyframe(double stamp_s, const Pose2D& frontend_pose,
            r.score - r.second_score >= options_.local_min_margin) &&
           r.score > local_matcher_.score(query, d) + options_.local_override_margin) {
         const double fe_sxy = sxy, fe_sth = sth;  // the front end's
+        double fit_rms = 0.0;
         z = r.pose;
         sxy = options_.local_sigma_xy_m;
         sth = options_.local_sigma_theta_rad;
@@ -228,13 +230,23 @@ void PoseGraphBackend::addKeyframe(double stamp_s, const Pose2D& frontend_pose,
           const RefineResult fit = local_matcher_.refine(kf.points, r.pose, options_.refiner);
           if (fit.valid && fit.inlier_fraction >= options_.refine_min_inliers) {
             z = fit.pose;
+            fit_rms = fit.rms_m;
             ++stats_.refinements;
             if (options_.fit_covariance_scale > 0.0) info = fitInformation(fit, options_, sxy, sth);
           }
         }
         const Pose2D apart = between(d, z);
-        if (std::hypot(apart.x, apart.y) <= options_.local_agree_xy_m &&
-            std::abs(apart.theta) <= options_.local_agree_theta_rad) {
+        bool keep_frontend = std::hypot(apart.x, apart.y) <= options_.local_agree_xy_m &&
+                             std::abs(apart.theta) <= options_.local_agree_theta_rad;
+        if (!keep_frontend && options_.local_keep_rms_ratio > 0.0 && fit_rms > 0.0) {
+          // The front end's motion fits the submap (nearly) as well as the refined match.
+          RefineOptions once = options_.refiner;
+          once.max_iterations = 1;
+          const RefineResult at_d = local_matcher_.refine(kf.points, d, once);
+          keep_frontend = at_d.valid && at_d.inlier_fraction >= options_.refine_min_inliers &&
+                          at_d.rms_m <= options_.local_keep_rms_ratio * fit_rms;
+        }
+        if (keep_frontend) {
           z = d;  // the front end agrees: its motion and its sigma
           info = diagonalInformation(fe_sxy, fe_sth);
           --stats_.local_matches;

@@ -23,6 +23,9 @@ std::string ScanMatcherOptions::validate(const std::string& prefix) const {
   if (!(angle_step_rad >= 0.0) || !std::isfinite(angle_step_rad)) {
     return prefix + "angle_step_rad must be >= 0";
   }
+  if (!(angle_step_cells > 0.0) || !std::isfinite(angle_step_cells)) {
+    return prefix + "angle_step_cells must be > 0";
+  }
   if (!(normal_radius_m > 0.0) || !std::isfinite(normal_radius_m)) {
     return prefix + "normal_radius_m must be > 0";
   }
@@ -159,7 +162,7 @@ MatchResult ScanMatcher::match(const std::vector<Point2>& query, const geometry:
   result.valid = true;
   const double res = options_.resolution_m;
   double step = options_.angle_step_rad;
-  if (step <= 0.0) step = max_r > res ? res / max_r : 0.1;
+  if (step <= 0.0) step = max_r > res ? options_.angle_step_cells * res / max_r : 0.1;
   const int num_angles = static_cast<int>(std::ceil(window.theta_rad / step));
   const int w = static_cast<int>(std::ceil(window.xy_m / res));
   const int d = options_.coarse_factor;

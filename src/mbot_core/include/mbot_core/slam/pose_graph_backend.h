@@ -54,6 +54,12 @@
 
 namespace mbot::slam {
 
+inline ScanMatcherOptions defaultBackendMatcher() {
+  ScanMatcherOptions m;
+  m.angle_step_cells = 2.0;
+  return m;
+}
+
 struct PoseGraphBackendOptions {
   double keyframe_min_dist_m = 0.1;     // >= 0
   double keyframe_min_angle_rad = 0.1;  // >= 0
@@ -69,7 +75,10 @@ struct PoseGraphBackendOptions {
   double odom_sigma_theta_per_m = 0.01;
 
   bool local_match = true;
-  int local_match_keyframes = 8;        // >= 1
+  // The local submap: this many keyframes before the new one (32 x 0.1 m: a few metres of
+  // walls, so that consecutive matches share most of their reference and their errors do not
+  // simply add up; 8 drifted twice as much on the CSAIL log), >= 1.
+  int local_match_keyframes = 32;
   double local_search_xy_m = 0.5;       // >= 0
   double local_search_theta_rad = 0.3;  // >= 0
   double local_min_score = 0.4;         // in (0, 1]
@@ -87,6 +96,10 @@ struct PoseGraphBackendOptions {
   // scan-to-submap matches (whose errors add up). 0: off (the match always replaces it).
   double local_agree_xy_m = 0.0;       // >= 0
   double local_agree_theta_rad = 0.0;  // >= 0
+  // > 0: the front end's motion is kept (as with local_agree_*) when its point-to-line RMS
+  // against the local submap is at most this times the refined match's: it fits the submap as
+  // well, and it is map-referenced. 0: off.
+  double local_keep_rms_ratio = 0.0;
   // > 0: a (refined) local match whose difference from the front end's motion is within this
   // many sigmas (Mahalanobis, both covariances) is fused with it (information-weighted mean,
   // informations added); beyond, the match alone (a front-end jump). 0: the match alone.
@@ -110,10 +123,8 @@ struct PoseGraphBackendOptions {
   double loop_search_max_theta_rad = 0.6;
   double loop_min_score = 0.7;    // in (0, 1]
   double loop_min_margin = 0.05;  // best minus runner-up score, >= 0
-  // A verified closure that agrees with the current estimate to within these is not added
-  // (it still restarts the window's growth): the graph is already consistent there, and the
-  // matcher's grid is coarser than a good front end (on the MBot's small worlds the particle
-  // filter is at millimetres, and a maze's closures that disagree by less are mostly wrong).
+  // A verified closure that agrees with the current estimate to within these "agrees": it
+  // needs no optimisation of its own and is added only with loop_add_agreeing (below).
   double loop_agree_xy_m = 0.08;
   double loop_agree_theta_rad = 0.04;
   double loop_ambiguity_xy_m = 0.3;        // > 0: how far a runner-up must be ...
@@ -138,8 +149,10 @@ struct PoseGraphBackendOptions {
   double fit_sigma_min_theta_rad = 0.0005;  // > 0
   // Verified closures that agree with the estimate (loop_agree_*) are added too (else only
   // counted): more constraints where the graph is already right.
-  bool loop_add_agreeing = false;
-  ScanMatcherOptions matcher;
+  bool loop_add_agreeing = true;
+  // The matchers' options; the angular step is two cells at the farthest point (refine fits
+  // the angle below it: half the matching time for the same result).
+  ScanMatcherOptions matcher = defaultBackendMatcher();
   PoseGraphOptimizerOptions optimizer;
 
   // Empty when valid, else a message naming the first bad field (prefix + field name).

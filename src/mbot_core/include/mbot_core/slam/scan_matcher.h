@@ -42,8 +42,10 @@ struct ScanMatcherOptions {
   double resolution_m = 0.05;  // fine grid cell and translation step, > 0
   double sigma_m = 0.05;       // score kernel width, > 0
   int coarse_factor = 8;       // coarse block edge in fine cells, >= 1
-  // Angular step (rad); 0 = automatic: the farthest query point moves about one cell.
+  // Angular step (rad); 0 = automatic: the farthest query point moves about angle_step_cells
+  // cells per step (more than 1 is coarser and faster; refine() then fits the angle).
   double angle_step_rad = 0.0;
+  double angle_step_cells = 1.0;  // > 0
   // refine(): reference normals from the points within this radius, > 0.
   double normal_radius_m = 0.15;
   // Empty when valid, else a message naming the first bad field (prefix + field name).
