@@ -474,6 +474,7 @@ bool setGraphOptions(const std::map<std::string, std::string>& sets,
                                                 {"local_match", &o->local_match},
                                                 {"local_use_odometry", &o->local_use_odometry},
                                                 {"refine", &o->refine},
+                                                {"refine_loop", &o->refine_loop},
                                                 {"loop_add_agreeing", &o->loop_add_agreeing}};
     if (flags.count(key)) {
       if (kv.second != "true" && kv.second != "false") {

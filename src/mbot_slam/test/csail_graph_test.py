@@ -25,10 +25,13 @@ DATASETS = os.environ.get('MBOT_DATASETS') or os.path.join(REPO, '..', 'shared',
 LOG = os.path.join(DATASETS, 'carmen', 'mit-csail.clf')
 REFERENCE = os.path.join(DATASETS, 'carmen', 'csail-corrected.log.gz')
 CONFIG = os.path.join(REPO, 'src', 'mbot_bringup', 'config', 'mbot_slam_building.yaml')
-# Measured with the defaults (README "Pose-graph back end"): ATE 0.116 m, relative 0.031 m with
-# the front end's seed 1 (0.115 / 0.122 m with seeds 2 / 3). The bounds leave that spread room.
-MAX_ATE_M = 0.15
-MAX_REL_TRANS_M = 0.035
+# The targets are ATE 0.10 m and relative 0.030 m. Measured with the defaults (README
+# "Pose-graph back end"): ATE 0.106 m, relative 0.0310 m with the front end's seed 1 (0.116 /
+# 0.0310 and 0.096 / 0.0322 m with seeds 2 / 3): the targets are not quite reached, so the bounds
+# sit just above that seed spread and catch a regression (the previous back end: 0.129 / 0.031,
+# and 0.13 .. 1.1 m under small changes).
+MAX_ATE_M = 0.125
+MAX_REL_TRANS_M = 0.034
 
 
 @unittest.skipUnless(os.path.exists(LOG) and os.path.exists(REFERENCE),

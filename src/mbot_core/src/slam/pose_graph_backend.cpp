@@ -361,7 +361,7 @@ PoseGraphBackend::MatchOutcome PoseGraphBackend::matchCandidate(int j, int k, do
   Pose2D z = r.pose;
   Eigen::Matrix3d info =
       diagonalInformation(options_.loop_sigma_xy_m, options_.loop_sigma_theta_rad);
-  if (options_.refine) {
+  if (options_.refine && options_.refine_loop) {
     const RefineResult fit = matcher_.refine(query, r.pose, options_.refiner);
     if (fit.valid && fit.inlier_fraction >= options_.refine_min_inliers) {
       z = fit.pose;

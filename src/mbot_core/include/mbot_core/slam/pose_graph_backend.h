@@ -135,8 +135,11 @@ struct PoseGraphBackendOptions {
   int optimize_every_keyframes = 5;        // >= 1
 
   // Continuous refinement (ScanMatcher::refine) of every match after the branch and bound:
-  // the edge gets the refined pose instead of the grid's.
-  bool refine = true;
+  // the edge gets the refined pose instead of the grid's. Off by default: measured on the real
+  // logs it made them worse (the local chain on Freiburg 079 0.075 -> 0.087..0.101 m, CSAIL no
+  // better; README "Pose-graph back end"); on the MBot bags it helps the maze.
+  bool refine = false;
+  bool refine_loop = true;  // the loop closures' matches too (with refine)
   RefineOptions refiner;
   // A refined fit is used only when it pairs at least this fraction of the query points, in
   // [0, 1]; else the grid's pose is kept.
