@@ -67,7 +67,7 @@ class CsailGraphTest(unittest.TestCase):
                 with open(png, 'wb') as f:
                     subprocess.run(['pnmtopng', os.path.join(out, 'map.pgm')], stdout=f)
             self.assertGreater(m['scans'], 1900)
-            self.assertGreater(s['relations'], 1000)
+            self.assertGreater(s['relations'], 300)  # the corrected log pairs 406 scans
             self.assertGreater(g['closures'], 0)
             self.assertLessEqual(s['ate_rmse_m'], MAX_ATE_M)
             self.assertLessEqual(s['rel_trans_mean_m'], MAX_REL_TRANS_M)
