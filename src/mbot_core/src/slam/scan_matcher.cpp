@@ -1,7 +1,6 @@
 #include "mbot_core/slam/scan_matcher.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>

@@ -31,12 +31,16 @@
 //  - Verification: a match is accepted only when its score reaches loop_min_score and no other
 //    place in the window (loop_ambiguity_xy_m / _theta_rad away from it) scores within
 //    loop_min_margin of it (a maze or a row of identical doors fits in several places). A
-//    closure that merely confirms the estimate (loop_agree_*) is not added. After each
+//    closure that merely confirms the estimate (loop_agree_*) is added too (loop_add_agreeing:
+//    more constraints where the graph is right), without an optimisation of its own. After each
 //    optimisation, closures still violated by more than loop_max_error_sigmas (inconsistent
 //    with the odometry and the other closures) are removed and the graph is optimised again.
 //  - Optimisation (Ceres, pose_graph.h) after each accepted closure, at most every
 //    optimize_every_keyframes keyframes (closures found in between wait), and in finish().
 //    The first keyframe is fixed.
+//  - Optional (refine): every match refined by ScanMatcher::refine (continuous point-to-line
+//    fit), its covariance on the edge with fit_covariance_scale. Off by default (measured worse
+//    on the real logs; src/mbot_slam/README.md "Pose-graph back end").
 //  - Output: every scan's corrected pose (its keyframe's optimised pose (+) the front end's
 //    motion since that keyframe) and the map rebuilt from the optimised keyframes.
 #pragma once
