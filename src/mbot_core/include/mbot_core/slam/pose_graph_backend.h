@@ -31,12 +31,16 @@
 //  - Verification: a match is accepted only when its score reaches loop_min_score and no other
 //    place in the window (loop_ambiguity_xy_m / _theta_rad away from it) scores within
 //    loop_min_margin of it (a maze or a row of identical doors fits in several places). A
-//    closure that merely confirms the estimate (loop_agree_*) is not added. After each
+//    closure that merely confirms the estimate (loop_agree_*) is added too (loop_add_agreeing:
+//    more constraints where the graph is right), without an optimisation of its own. After each
 //    optimisation, closures still violated by more than loop_max_error_sigmas (inconsistent
 //    with the odometry and the other closures) are removed and the graph is optimised again.
 //  - Optimisation (Ceres, pose_graph.h) after each accepted closure, at most every
 //    optimize_every_keyframes keyframes (closures found in between wait), and in finish().
 //    The first keyframe is fixed.
+//  - Optional (refine): every match refined by ScanMatcher::refine (continuous point-to-line
+//    fit), its covariance on the edge with fit_covariance_scale. Off by default (measured worse
+//    on the real logs; src/mbot_slam/README.md "Pose-graph back end").
 //  - Output: every scan's corrected pose (its keyframe's optimised pose (+) the front end's
 //    motion since that keyframe) and the map rebuilt from the optimised keyframes.
 #pragma once
@@ -54,6 +58,12 @@
 
 namespace mbot::slam {
 
+inline ScanMatcherOptions defaultBackendMatcher() {
+  ScanMatcherOptions m;
+  m.angle_step_cells = 2.0;
+  return m;
+}
+
 struct PoseGraphBackendOptions {
   double keyframe_min_dist_m = 0.1;     // >= 0
   double keyframe_min_angle_rad = 0.1;  // >= 0
@@ -69,7 +79,10 @@ struct PoseGraphBackendOptions {
   double odom_sigma_theta_per_m = 0.01;
 
   bool local_match = true;
-  int local_match_keyframes = 8;        // >= 1
+  // The local submap: this many keyframes before the new one (32 x 0.1 m: a few metres of
+  // walls, so that consecutive matches share most of their reference and their errors do not
+  // simply add up; 8 drifted twice as much on the CSAIL log), >= 1.
+  int local_match_keyframes = 32;
   double local_search_xy_m = 0.5;       // >= 0
   double local_search_theta_rad = 0.3;  // >= 0
   double local_min_score = 0.4;         // in (0, 1]
@@ -81,10 +94,24 @@ struct PoseGraphBackendOptions {
   double local_min_margin = 0.0;           // >= 0 (0: off)
   double local_ambiguity_xy_m = 0.2;       // > 0
   double local_ambiguity_theta_rad = 0.1;  // >= 0
-  bool local_use_odometry = true;          // search around the odometry's motion too
-  double local_query_spacing_m = 0.1;      // thinning of the query points, >= 0
-  double local_sigma_xy_m = 0.02;          // > 0
-  double local_sigma_theta_rad = 0.005;    // > 0
+  // A (refined) local match that agrees with the front end's motion to within these keeps the
+  // front end's motion and sigma: the match is there to catch the front end's jumps, and where
+  // there is none a map-referenced particle filter is locally finer than a chain of
+  // scan-to-submap matches (whose errors add up). 0: off (the match always replaces it).
+  double local_agree_xy_m = 0.0;       // >= 0
+  double local_agree_theta_rad = 0.0;  // >= 0
+  // > 0: the front end's motion is kept (as with local_agree_*) when its point-to-line RMS
+  // against the local submap is at most this times the refined match's: it fits the submap as
+  // well, and it is map-referenced. 0: off.
+  double local_keep_rms_ratio = 0.0;
+  // > 0: a (refined) local match whose difference from the front end's motion is within this
+  // many sigmas (Mahalanobis, both covariances) is fused with it (information-weighted mean,
+  // informations added); beyond, the match alone (a front-end jump). 0: the match alone.
+  double local_fuse_gate = 0.0;
+  bool local_use_odometry = true;        // search around the odometry's motion too
+  double local_query_spacing_m = 0.1;    // thinning of the query points, >= 0
+  double local_sigma_xy_m = 0.02;        // > 0
+  double local_sigma_theta_rad = 0.005;  // > 0
 
   bool loop_closure = true;
   int loop_check_every = 2;        // keyframes, >= 1
@@ -100,10 +127,8 @@ struct PoseGraphBackendOptions {
   double loop_search_max_theta_rad = 0.6;
   double loop_min_score = 0.7;    // in (0, 1]
   double loop_min_margin = 0.05;  // best minus runner-up score, >= 0
-  // A verified closure that agrees with the current estimate to within these is not added
-  // (it still restarts the window's growth): the graph is already consistent there, and the
-  // matcher's grid is coarser than a good front end (on the MBot's small worlds the particle
-  // filter is at millimetres, and a maze's closures that disagree by less are mostly wrong).
+  // A verified closure that agrees with the current estimate to within these "agrees": it
+  // needs no optimisation of its own and is added only with loop_add_agreeing (below).
   double loop_agree_xy_m = 0.08;
   double loop_agree_theta_rad = 0.04;
   double loop_ambiguity_xy_m = 0.3;        // > 0: how far a runner-up must be ...
@@ -112,7 +137,29 @@ struct PoseGraphBackendOptions {
   double loop_sigma_theta_rad = 0.05;      // > 0
   double loop_max_error_sigmas = 6.0;      // > 0
   int optimize_every_keyframes = 5;        // >= 1
-  ScanMatcherOptions matcher;
+
+  // Continuous refinement (ScanMatcher::refine) of every match after the branch and bound:
+  // the edge gets the refined pose instead of the grid's. Off by default: measured on the real
+  // logs it made them worse (the local chain on Freiburg 079 0.075 -> 0.087..0.101 m, CSAIL no
+  // better; README "Pose-graph back end"); on the MBot bags it helps the maze.
+  bool refine = false;
+  bool refine_loop = true;  // the loop closures' matches too (with refine)
+  RefineOptions refiner;
+  // A refined fit is used only when it pairs at least this fraction of the query points, in
+  // [0, 1]; else the grid's pose is kept.
+  double refine_min_inliers = 0.5;
+  // > 0: edges refined by a fit get its covariance (ScanMatcher::refine) times this, each
+  // direction's sigma clamped to at least the *_min below and at most the fixed sigma above
+  // (local_sigma_*, loop_sigma_*); 0: the fixed sigmas.
+  double fit_covariance_scale = 0.0;
+  double fit_sigma_min_xy_m = 0.002;        // > 0
+  double fit_sigma_min_theta_rad = 0.0005;  // > 0
+  // Verified closures that agree with the estimate (loop_agree_*) are added too (else only
+  // counted): more constraints where the graph is already right.
+  bool loop_add_agreeing = true;
+  // The matchers' options; the angular step is two cells at the farthest point (refine fits
+  // the angle below it: half the matching time for the same result).
+  ScanMatcherOptions matcher = defaultBackendMatcher();
   PoseGraphOptimizerOptions optimizer;
 
   // Empty when valid, else a message naming the first bad field (prefix + field name).
@@ -141,12 +188,16 @@ struct BackendStats {
   int keyframes = 0;
   int local_matches = 0;      // front-end edges replaced by a local match
   int local_fallbacks = 0;    // no clearly better local match: the front end's edge kept
+  int local_agreeing = 0;     // the match agreed with the front end (local_agree_*): kept
+  int local_fused = 0;        // the match fused with the front end's motion (local_fuse_gate)
   double local_wall_s = 0.0;  // time spent in local matching
   int loop_tries = 0;         // candidate matches run
   int closures_accepted = 0;  // currently in the graph
   int closures_removed = 0;
   int closures_ambiguous = 0;  // matches refused: another place in the window fit as well
-  int closures_agreeing = 0;   // verified matches not added: the estimate already agreed
+  int closures_agreeing = 0;   // verified matches that agreed with the estimate (added only
+                               // with loop_add_agreeing)
+  int refinements = 0;         // matches refined by the continuous fit
   int optimizations = 0;
   double match_wall_s = 0.0;     // time spent matching (for the offline tools' tables)
   double optimize_wall_s = 0.0;  // time spent in Ceres
