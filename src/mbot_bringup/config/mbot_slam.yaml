@@ -73,63 +73,16 @@ resume_std_theta_rad: 0.05
 # keyframes, edges and loop closures. Ignored (with a WARN) in localization mode.
 backend: none
 graph/queue_size: 200
-# The graph/ keys are PoseGraphBackendOptions' fields (mbot_core/slam/pose_graph_backend.h
-# documents them; src/mbot_slam/README.md has the design and the CSAIL numbers); each is
-# range-checked here and the whole set by PoseGraphBackendOptions::validate at start-up.
-graph/keyframe_min_dist_m: 0.1      # keyframe after this much front-end motion ...
-graph/keyframe_min_angle_rad: 0.1   # ... or this much rotation
-graph/point_spacing_m: 0.05         # hit points kept per keyframe for matching (thinning)
-graph/odom_sigma_xy_m: 0.01         # front-end edges: sigma = base + per_m * distance ...
-graph/odom_sigma_xy_per_m: 0.05
-graph/odom_sigma_theta_rad: 0.005
-graph/odom_sigma_theta_per_rad: 0.05
-graph/odom_sigma_theta_per_m: 0.01
-graph/local_match: true             # refine consecutive edges by matching the keyframes before
-graph/local_match_keyframes: 8
-graph/local_search_xy_m: 0.5
-graph/local_search_theta_rad: 0.3
-graph/local_min_score: 0.4
-# The match replaces the front end's motion only when it scores this much better. 0.05 here
-# (the back end's own default is 0): on the MBot's worlds the particle filter is at millimetres
-# and the 5 cm matcher would only make it worse (maze 0.004 -> 0.049 m with 0); building-scale
-# logs with a jumpy front end (CSAIL) want 0.
+# Any other option of the back end is a graph/ key too: the field names of PoseGraphBackendOptions
+# (mbot_core/slam/pose_graph_backend.h documents each and its default; matcher.X is
+# graph/matcher_X, optimizer.X is graph/X), range-checked here and the whole set validated by
+# PoseGraphBackendOptions::validate at start-up. slam_offline --config reads them the same way.
+# Only what the MBot's worlds need differs from those defaults:
+# the local match replaces the front end's motion only when it scores this much better. On the
+# MBot's worlds the particle filter is at millimetres and the 5 cm matcher would make it worse
+# (maze bag 0.004 -> 0.032 m with 0; 0.05 leaves the three bags exactly as without the back end);
+# building-scale logs with a jumpy front end (MIT-CSAIL) want 0 (mbot_slam_building.yaml).
 graph/local_override_margin: 0.05
-graph/local_min_margin: 0.0
-graph/local_ambiguity_xy_m: 0.2
-graph/local_ambiguity_theta_rad: 0.1
-graph/local_use_odometry: true      # search around the odometry's motion too
-graph/local_query_spacing_m: 0.1
-graph/local_sigma_xy_m: 0.02
-graph/local_sigma_theta_rad: 0.005
-graph/loop_closure: true
-graph/loop_check_every: 2           # keyframes
-graph/loop_min_travel_m: 8.0        # candidates at least this far back along the path
-graph/loop_max_candidates: 2
-graph/submap_keyframes: 12          # each side of a candidate
-graph/query_keyframes: 4
-graph/loop_search_xy_m: 0.6         # search window: base + per_m * path since the last closure
-graph/loop_search_xy_per_m: 0.03
-graph/loop_search_max_xy_m: 4.0
-graph/loop_search_theta_rad: 0.15
-graph/loop_search_theta_per_m: 0.004
-graph/loop_search_max_theta_rad: 0.6
-graph/loop_min_score: 0.7           # a closure's score (0, 1] ...
-graph/loop_min_margin: 0.05         # ... and its lead over any other place in the window
-graph/loop_agree_xy_m: 0.08         # a closure agreeing this well with the estimate is not added
-graph/loop_agree_theta_rad: 0.04
-graph/loop_ambiguity_xy_m: 0.3
-graph/loop_ambiguity_theta_rad: 0.15
-graph/loop_sigma_xy_m: 0.1
-graph/loop_sigma_theta_rad: 0.05
-graph/loop_max_error_sigmas: 6.0    # closures violated by more after optimising are removed
-graph/optimize_every_keyframes: 5   # at most this often while closures wait
-graph/matcher_resolution_m: 0.05    # the correlative matcher's grid
-graph/matcher_sigma_m: 0.05
-graph/matcher_coarse_factor: 8
-graph/matcher_angle_step_rad: 0.0   # 0 = automatic
-graph/loss_scale: 3.0               # Ceres Cauchy loss on closures, shrinking from initial_loss_scale
-graph/initial_loss_scale: 100.0
-graph/max_iterations: 50
 
 # --- live (rosrun rqt_reconfigure rqt_reconfigure, or dynamic_reconfigure's dynparam) -------------
 global_localization: false  # localization: start uniformly over the map's free space

@@ -1,6 +1,6 @@
 // slam_offline: runs the mbot_slam pipeline over rosbags as fast as the CPU allows (no roscore).
 //
-//   slam_offline BAG [BAG...] --out DIR [--config YAML] [--set key=value]... [--mode M]
+//   slam_offline BAG [BAG...] --out DIR [--config YAML]... [--set key=value]... [--mode M]
 //                [--map-file YAML] [--scan-topic T] [--ground-truth-topic T] [--no-anchor]
 //                [--reference FILE [--relations FILE] [--reference-max-dt S]] [--quiet]
 //                [--backend none|graph] [--graph-set key=value]...
@@ -40,8 +40,9 @@
 // optimised trajectory and the map rebuilt from the optimised keyframes (on the configured
 // grid), and the front end's own are kept as trajectory_frontend.tum / map_frontend.yaml;
 // graph.json lists the keyframes and closures. The scores (--reference or the ground truth) are
-// those of the optimised trajectory. --graph-set key=value sets a back-end option
-// (the field names of PoseGraphBackendOptions, e.g. loop_min_score=0.65). Default: none.
+// those of the optimised trajectory. The back end's options are the config's graph/ keys, as
+// the node reads them; --graph-set key=value then sets one by its field name in
+// PoseGraphBackendOptions (e.g. loop_min_score=0.65). Default: the config's `backend` (none).
 //
 // The end of a bag: a scan whose newest ray is later than the bag's last odometry transform
 // would wait for odometry that never comes and be dropped. At the end of the bag the last
@@ -89,7 +90,7 @@ using mbot::geometry::Pose2D;
 struct Args {
   std::vector<std::string> bags;
   std::string out_dir;
-  std::string config;
+  std::vector<std::string> configs;  // --config, in order: a later file overrides
   std::map<std::string, std::string> sets;
   std::string scan_topic = "/scan";
   std::vector<std::string> truth_topics = {"/mbot_sim/ground_truth", "/ground_truth"};
@@ -98,12 +99,12 @@ struct Args {
   std::string reference;
   std::string relations;
   double reference_max_dt_s = 0.02;
-  std::string backend = "none";
+  std::string backend;  // empty: the config's `backend` (default none)
   std::map<std::string, std::string> graph_sets;
 };
 
 const char* kUsage =
-    "usage: slam_offline BAG [BAG...] --out DIR [--config YAML] [--set key=value]...\n"
+    "usage: slam_offline BAG [BAG...] --out DIR [--config YAML]... [--set key=value]...\n"
     "                    [--mode slam|localization|mapping] [--map-file YAML]\n"
     "                    [--scan-topic T] [--ground-truth-topic T] [--no-anchor] [--quiet]\n"
     "                    [--reference TUM|CARMEN_LOG [--relations FILE] [--reference-max-dt S]]\n"
@@ -124,7 +125,9 @@ bool parseArgs(int argc, char** argv, Args* a, std::string* error) {
     if (arg == "--out") {
       if (!value(&a->out_dir)) return false;
     } else if (arg == "--config") {
-      if (!value(&a->config)) return false;
+      std::string path;
+      if (!value(&path)) return false;
+      a->configs.push_back(path);
     } else if (arg == "--set") {
       if (!value(&v)) return false;
       const size_t eq = v.find('=');
@@ -522,12 +525,14 @@ class Progress {
 };
 
 int run(const Args& args) {
-  // Parameters: defaults, then the YAML file, then --set.
+  // Parameters: defaults, then the YAML files (in order), then --set.
   std::map<std::string, std::string> values;
   std::string error;
-  if (!args.config.empty() && !mbot_slam::readFlatYaml(args.config, &values, &error)) {
-    std::cerr << "slam_offline: " << error << "\n";
-    return 1;
+  for (const std::string& config : args.configs) {
+    if (!mbot_slam::readFlatYaml(config, &values, &error)) {
+      std::cerr << "slam_offline: " << error << "\n";
+      return 1;
+    }
   }
   for (const auto& kv : args.sets) values[kv.first] = kv.second;
 
@@ -601,8 +606,11 @@ int run(const Args& args) {
   // Offline nothing is real time: scans wait for their odometry as long as the bag needs.
   options.scan_queue_size = std::max(options.scan_queue_size, 100000);
   std::unique_ptr<mbot::slam::PoseGraphBackend> backend;
-  if (args.backend == "graph") {
-    mbot::slam::PoseGraphBackendOptions graph_options;
+  // The back end: --backend, else the config's `backend`; its options the config's graph/ keys
+  // (as the node reads them), then --graph-set.
+  const std::string backend_name = args.backend.empty() ? options.backend : args.backend;
+  if (backend_name == "graph") {
+    mbot::slam::PoseGraphBackendOptions graph_options = options.graph;
     if (!setGraphOptions(args.graph_sets, &graph_options, &error)) {
       std::cerr << "slam_offline: " << error << "\n";
       return 1;
@@ -915,7 +923,7 @@ int run(const Args& args) {
   }
   metrics << "],\n"
           << "  \"mode\": " << jsonString(options.mode) << ",\n"
-          << "  \"backend\": " << jsonString(args.backend) << ",\n"
+          << "  \"backend\": " << jsonString(backend_name) << ",\n"
           << "  \"backend_wall_s\": " << jsonNumber(backend ? graph_wall_s : 0.0) << ",\n"
           << "  \"scans\": " << scans << ",\n"
           << "  \"scans_dropped\": " << dropped << ",\n"

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The pose-graph back end at building scale on a real robot's log: the RAW MIT-CSAIL CARMEN log
 (../shared/datasets/carmen/mit-csail.clf, 1988 scans, 424 s, 374 m) with its own wheel odometry,
-converted by carmen_to_bag.py; slam_offline --backend graph with mbot_slam_building.yaml; scored
+converted by carmen_to_bag.py; slam_offline --backend graph with mbot_slam.yaml + mbot_slam_building.yaml; scored
 against the GMapping-corrected log of the same run (csail-corrected.log.gz, placed in time by
 matching the scans). Asserts the ATE and the relative error (consecutive reference pairs) of the
 optimised trajectory, that the back end closed loops, and that the front end alone is far worse
@@ -24,7 +24,7 @@ REPO = slam_offline_test.REPO
 DATASETS = os.environ.get('MBOT_DATASETS') or os.path.join(REPO, '..', 'shared', 'datasets')
 LOG = os.path.join(DATASETS, 'carmen', 'mit-csail.clf')
 REFERENCE = os.path.join(DATASETS, 'carmen', 'csail-corrected.log.gz')
-CONFIG = os.path.join(REPO, 'src', 'mbot_bringup', 'config', 'mbot_slam_building.yaml')
+BUILDING = os.path.join(REPO, 'src', 'mbot_bringup', 'config', 'mbot_slam_building.yaml')
 # The issue's targets are ATE 0.10 m and relative 0.030 m. Measured with the defaults (README
 # "Pose-graph back end"): ATE 0.106 m, relative 0.0310 m with the front end's seed 1 (0.116 /
 # 0.0310 and 0.096 / 0.0322 m with seeds 2 / 3): the targets are not quite reached, so the bounds
@@ -46,7 +46,8 @@ class CsailGraphTest(unittest.TestCase):
                                   universal_newlines=True)
             self.assertEqual(conv.returncode, 0, conv.stdout)
             out = os.path.join(tmp, 'out')
-            proc = subprocess.run([slam_offline_test.RUNNER, bag, '--out', out, '--config', CONFIG,
+            proc = subprocess.run([slam_offline_test.RUNNER, bag, '--out', out, '--config', slam_offline_test.CONFIG,
+                                   '--config', BUILDING,
                                    '--reference', REFERENCE, '--backend', 'graph', '--quiet'],
                                   stderr=subprocess.PIPE, universal_newlines=True)
             self.assertEqual(proc.returncode, 0, proc.stderr)

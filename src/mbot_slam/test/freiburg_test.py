@@ -23,6 +23,8 @@ import slam_offline_test  # noqa: E402  (finds the runner)
 import slam_tum  # noqa: E402
 
 REPO = slam_offline_test.REPO
+# A building: the overlay of csail_graph_test (max_range_m 15 is overridden below).
+BUILDING = os.path.join(REPO, 'src', 'mbot_bringup', 'config', 'mbot_slam_building.yaml')
 DATASETS = os.environ.get('MBOT_DATASETS') or os.path.join(REPO, '..', 'shared', 'datasets')
 LOG = os.path.join(DATASETS, 'carmen', 'freiburg-079-corrected.log.gz')
 # The building spans about x -24..12 m, y -8..8 m; the SICK sees 50 m, mapped out to 10 m.
@@ -43,7 +45,8 @@ class FreiburgTest(unittest.TestCase):
             self.assertEqual(conv.returncode, 0, conv.stdout)
             out = os.path.join(tmp, 'out')
             proc = subprocess.run([slam_offline_test.RUNNER, bag, '--out', out, '--config',
-                                   slam_offline_test.CONFIG, '--ground-truth-topic', '/ground_truth',
+                                   slam_offline_test.CONFIG, '--config', BUILDING,
+                                   '--ground-truth-topic', '/ground_truth',
                                    '--quiet', '--backend', 'graph'] + FREIBURG,
                                   stderr=subprocess.PIPE,
                                   universal_newlines=True)
