@@ -1,16 +1,27 @@
-// MCL timing: a full particle filter update (action model + sensor model + resampling) with a
-// 360-ray scan on a 10 m x 10 m map at 0.05 m, for both sensor models, and the sensor models'
-// table rebuild (setMap) on 200 x 200 and 400 x 400 grids.
+// MCL timing: a full particle filter update (action model + sensor model + resampling + fit
+// check) by map (office 200 x 200 at 0.05 m; Willow Garage 566 x 608 at 0.1 m from
+// $MBOT_DATASETS), particles (1000, 5000), beams (30, all 360) and sensor model; the sensor
+// models alone (ns per ray); the table rebuild (setMap) on 200 x 200 and 400 x 400 grids.
 //
-//   mcl_bench --benchmark_filter=Update   (or no filter for everything)
+//   mcl_bench --benchmark_filter=Update    Google Benchmark (or no filter for everything)
+//   mcl_bench --table [updates] [models]   per-update ms (median thread CPU time) and ns per
+//                                          ray, by map, model (digits, default 23), particles,
+//                                          beams
+//   mcl_bench --dump DIR                   the scenes as text for the amcl comparison harness
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "mbot_core/common/log_odds_grid.h"
+#include "mbot_core/common/map_io.h"
 #include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/common/random.h"
 #include "mbot_core/sim/world.h"
@@ -78,48 +89,94 @@ common::LaserRays scanAt(const mbot::sim::World& world, const Pose2D& pose, int 
   return scan;
 }
 
+// A map, a pose on it and a 360-ray scan from that pose (simulated, 12 m range).
 struct Scene {
-  common::OccupancyMap map = officeMap(10.0, 0.05);
-  mbot::sim::World world{map};
-  Pose2D pose{1.7, 1.5, 0.3};
-  common::LaserRays scan = scanAt(world, pose);
-  slam::GaussianLikelihoodField gaussian{slam::GaussianLikelihoodFieldOptions{}};
-  slam::SimplifiedLikelihoodField simplified{slam::SimplifiedLikelihoodFieldOptions{}};
-  // The same with bilinear interpolation (what mbot_slam's config uses).
-  slam::GaussianLikelihoodField gaussian_interp{
-      interpolated(slam::GaussianLikelihoodFieldOptions{})};
-  slam::SimplifiedLikelihoodField simplified_interp{
-      interpolated(slam::SimplifiedLikelihoodFieldOptions{})};
-  Scene() {
-    gaussian.setMap(map);
-    simplified.setMap(map);
-    gaussian_interp.setMap(map);
-    simplified_interp.setMap(map);
-  }
-  template <typename Options>
-  static Options interpolated(Options o) {
-    o.rays.interpolate = true;
-    return o;
-  }
+  std::string name;
+  common::OccupancyMap map;
+  std::unique_ptr<mbot::sim::World> world;
+  Pose2D pose;
+  common::LaserRays scan;
 };
 
-const Scene& scene() {
-  static const Scene s;
+int hitCount(const common::LaserRays& scan) {
+  int hits = 0;
+  for (const auto& r : scan.rays) hits += r.hit ? 1 : 0;
+  return hits;
+}
+
+Scene officeScene() {
+  Scene s;
+  s.name = "office";
+  s.map = officeMap(10.0, 0.05);
+  s.world = std::make_unique<mbot::sim::World>(s.map);
+  s.pose = {1.7, 1.5, 0.3};
+  s.scan = scanAt(*s.world, s.pose);
   return s;
 }
 
-// 0 simplified, 1 gaussian, 2 simplified interpolated, 3 gaussian interpolated.
-const slam::LikelihoodField& model(const Scene& s, int which) {
-  switch (which) {
-    case 0:
-      return s.simplified;
-    case 1:
-      return s.gaussian;
-    case 2:
-      return s.simplified_interp;
-    default:
-      return s.gaussian_interp;
+std::string datasetsDir() {
+  const char* env = std::getenv("MBOT_DATASETS");
+  return env != nullptr && *env != '\0' ? env : "../shared/datasets";
+}
+
+// The Willow Garage map (566 x 608 at 0.1 m, a 1.4 MB float table): the pose is the free cell,
+// on a fixed 2 m lattice, whose scan has the most hits. Empty name when the map is absent.
+Scene willowScene() {
+  Scene s;
+  std::string error;
+  if (!common::loadMap(datasetsDir() + "/willow_garage_map/willow-2010-02-18-0.10.yaml", &s.map,
+                       &error)) {
+    std::fprintf(stderr, "mcl_bench: Willow scene skipped: %s\n", error.c_str());
+    return s;
   }
+  s.name = "willow";
+  s.world = std::make_unique<mbot::sim::World>(s.map);
+  int best = -1;
+  for (int row = 10; row < s.map.height; row += 20) {
+    for (int col = 10; col < s.map.width; col += 20) {
+      if (s.map.at(col, row) != common::kFreeCell) continue;
+      double x = 0, y = 0;
+      s.world->cellToWorld(col, row, &x, &y);
+      const Pose2D p{x, y, 0.3};
+      const common::LaserRays scan = scanAt(*s.world, p);
+      const int hits = hitCount(scan);
+      if (hits > best) {
+        best = hits;
+        s.pose = p;
+        s.scan = scan;
+      }
+    }
+  }
+  return s;
+}
+
+// Sensor models on one map: 0 simplified, 1 gaussian, 2 simplified + bilinear (the default of
+// mbot_slam.yaml), 3 gaussian + bilinear; max_beams = 0 (all rays) or the beam count asked for.
+struct Model {
+  std::unique_ptr<slam::SimplifiedLikelihoodField> simplified;
+  std::unique_ptr<slam::GaussianLikelihoodField> gaussian;
+  const slam::LikelihoodField& get() const {
+    if (simplified) return *simplified;
+    return *gaussian;
+  }
+};
+
+Model makeModel(const common::OccupancyMap& map, int which, int max_beams) {
+  Model out;
+  if (which == 0 || which == 2) {
+    slam::SimplifiedLikelihoodFieldOptions o;
+    o.rays.interpolate = which == 2;
+    o.rays.max_beams = max_beams;
+    out.simplified = std::make_unique<slam::SimplifiedLikelihoodField>(o);
+    out.simplified->setMap(map);
+  } else {
+    slam::GaussianLikelihoodFieldOptions o;
+    o.rays.interpolate = which == 3;
+    o.rays.max_beams = max_beams;
+    out.gaussian = std::make_unique<slam::GaussianLikelihoodField>(o);
+    out.gaussian->setMap(map);
+  }
+  return out;
 }
 
 const char* modelName(int which) {
@@ -127,33 +184,69 @@ const char* modelName(int which) {
   return names[std::clamp(which, 0, 3)];
 }
 
-// Full update: odometry alternates 1 cm forward / back so every update passes the gates.
+const Scene& scene(int which) {
+  static const Scene office = officeScene();
+  static const Scene willow = willowScene();
+  return which == 0 ? office : willow;
+}
+
+// One filter as the benchmarks run it: default options, free space from the map, a cloud of
+// 0.1 m / 0.05 rad around the scene's pose, one forced first update.
+struct FilterRun {
+  const Scene& s;
+  Model model;
+  slam::ParticleFilter pf;
+  int step = 0;
+  FilterRun(const Scene& scene, int particles, int beams, int which)
+      : s(scene), model(makeModel(scene.map, which, beams)), pf(options(particles), 1) {
+    pf.setFreeSpace(s.map);
+    pf.initializeAroundPose(s.pose, 0.1, 0.1, 0.05);
+    pf.update({0, 0, 0}, s.scan, model.get());
+  }
+  static slam::ParticleFilterOptions options(int particles) {
+    slam::ParticleFilterOptions o;
+    o.num_particles = particles;
+    return o;
+  }
+  // Odometry alternates 1 cm forward / back so every update passes the gates.
+  slam::UpdateResult next() { return pf.update({(++step % 2) * 0.01, 0, 0}, s.scan, model.get()); }
+};
+
+// Full update (action model + sensor model + resampling + fit check) by scene (0 office 200 x
+// 200 at 0.05 m, 1 Willow 566 x 608 at 0.1 m), particles, beams (0 = all 360) and model.
 void BM_Update(benchmark::State& state) {
-  const Scene& s = scene();
-  slam::ParticleFilterOptions o;
-  o.num_particles = static_cast<int>(state.range(0));
-  slam::ParticleFilter pf(o, 1);
-  pf.setFreeSpace(s.map);
-  pf.initializeAroundPose(s.pose, 0.1, 0.1, 0.05);
-  const slam::LikelihoodField& m = model(s, static_cast<int>(state.range(1)));
-  pf.update({0, 0, 0}, s.scan, m);
-  int i = 0;
+  const Scene& s = scene(static_cast<int>(state.range(0)));
+  if (s.name.empty()) {
+    state.SkipWithError("Willow map not found (set MBOT_DATASETS)");
+    return;
+  }
+  const int which = static_cast<int>(state.range(3));
+  FilterRun run(s, static_cast<int>(state.range(1)), static_cast<int>(state.range(2)), which);
   for (auto _ : state) {
-    const double x = (++i % 2) * 0.01;
-    const slam::UpdateResult r = pf.update({x, 0, 0}, s.scan, m);
+    const slam::UpdateResult r = run.next();
     benchmark::DoNotOptimize(r);
   }
-  state.SetLabel(modelName(static_cast<int>(state.range(1))));
-  state.counters["rays"] = static_cast<double>(pf.lastUpdate().rays_used);
+  const int rays = run.pf.lastUpdate().rays_used;
+  state.SetLabel(s.name + " " + modelName(which));
+  state.counters["rays"] = rays;
+  state.counters["ns_per_ray"] = benchmark::Counter(
+      static_cast<double>(rays) * state.range(1),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Update)
-    ->ArgsProduct({{100, 300, 500, 1000, 5000, 10000}, {0, 1, 2, 3}})
+    ->ArgsProduct({{0, 1}, {1000, 5000}, {30, 0}, {0, 1, 2, 3}})
     ->Unit(benchmark::kMillisecond);
 
-// The sensor model alone: scan log-likelihood of 1000 particles.
+// The sensor model alone: scan log-likelihood of 1000 particles, by model and scene.
 void BM_SensorOnly(benchmark::State& state) {
-  const Scene& s = scene();
-  const slam::LikelihoodField& m = model(s, static_cast<int>(state.range(0)));
+  const Scene& s = scene(static_cast<int>(state.range(1)));
+  if (s.name.empty()) {
+    state.SkipWithError("Willow map not found (set MBOT_DATASETS)");
+    return;
+  }
+  const int which = static_cast<int>(state.range(0));
+  const Model model = makeModel(s.map, which, 0);
+  const slam::LikelihoodField& m = model.get();
   slam::ParticleVector particles(1000);
   std::mt19937_64 rng(3);
   for (auto& p : particles) {
@@ -168,12 +261,12 @@ void BM_SensorOnly(benchmark::State& state) {
     m.logLikelihoods(scan, particles, &out);
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetLabel(modelName(static_cast<int>(state.range(0))));
+  state.SetLabel(s.name + " " + modelName(which));
   state.counters["ns_per_ray"] = benchmark::Counter(
       static_cast<double>(scan.size() * particles.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_SensorOnly)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SensorOnly)->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 // Table rebuild: the simplified model from a log-odds grid (what full SLAM does after every map
 // update), the Gaussian model from an occupancy map and from a log-odds grid (EDT included).
@@ -203,6 +296,95 @@ void BM_SetMap(benchmark::State& state) {
 }
 BENCHMARK(BM_SetMap)->ArgsProduct({{200, 400}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// --table [updates]: per-update ms (median thread CPU time over `updates` updates, after 10
+// warm-up updates) and ns per ray (ms / (particles x rays)) by scene, model, particles and
+// beams, one line each, in the format the amcl comparison harness prints.
+int printTable(int updates, const std::vector<int>& models) {
+  std::printf("%-7s %-18s %9s %6s %6s %10s %10s\n", "map", "model", "particles", "beams", "rays",
+              "ms/update", "ns/ray");
+  for (int sc = 0; sc < 2; ++sc) {
+    const Scene& s = scene(sc);
+    if (s.name.empty()) continue;
+    for (int which : models) {
+      for (int particles : {1000, 5000}) {
+        for (int beams : {30, 360}) {
+          FilterRun run(s, particles, beams == 360 ? 0 : beams, which);
+          for (int k = 0; k < 10; ++k) run.next();
+          std::vector<double> t(updates);
+          for (double& v : t) {
+            const double t0 = threadCpuSeconds();
+            run.next();
+            v = threadCpuSeconds() - t0;
+          }
+          std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+          const double ms = 1e3 * t[t.size() / 2];
+          const int rays = run.pf.lastUpdate().rays_used;
+          std::printf("%-7s %-18s %9d %6d %6d %10.4f %10.2f\n", s.name.c_str(), modelName(which),
+                      particles, beams, rays, ms,
+                      1e6 * ms / (static_cast<double>(particles) * rays));
+          std::fflush(stdout);
+        }
+      }
+    }
+  }
+  return 0;
+}
+
+// --dump DIR: each scene as DIR/<map>.scene (text) for the amcl comparison harness: "width
+// height resolution origin_x origin_y", the cells row-major (row 0 at the origin, -1 unknown,
+// 0..100), "pose x y theta", "rays n", then n lines "hit end_x end_y" (body frame, m).
+int dumpScenes(const std::string& dir) {
+  for (int sc = 0; sc < 2; ++sc) {
+    const Scene& s = scene(sc);
+    if (s.name.empty()) continue;
+    const std::string path = dir + "/" + s.name + ".scene";
+    FILE* f = std::fopen(path.c_str(), "w");
+    if (f == nullptr) {
+      std::fprintf(stderr, "mcl_bench: cannot write %s\n", path.c_str());
+      return 1;
+    }
+    std::fprintf(f, "%d %d %.9g %.9g %.9g\n", s.map.width, s.map.height, s.map.resolution_m,
+                 s.map.origin_x_m, s.map.origin_y_m);
+    for (size_t i = 0; i < s.map.cells.size(); ++i) {
+      std::fprintf(f, "%d%c", s.map.cells[i], (i + 1) % s.map.width == 0 ? '\n' : ' ');
+    }
+    std::fprintf(f, "pose %.9g %.9g %.9g\nrays %zu\n", s.pose.x, s.pose.y, s.pose.theta,
+                 s.scan.rays.size());
+    for (const auto& r : s.scan.rays)
+      std::fprintf(f, "%d %.9g %.9g\n", r.hit ? 1 : 0, r.end_x, r.end_y);
+    std::fclose(f);
+    std::printf("%s\n", path.c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--table") {
+      const int updates = i + 1 < argc ? std::max(10, std::atoi(argv[i + 1])) : 200;
+      std::vector<int> models = {2, 3};
+      if (i + 2 < argc) {
+        models.clear();
+        for (const char* c = argv[i + 2]; *c != '\0'; ++c) {
+          if (*c >= '0' && *c <= '3') models.push_back(*c - '0');
+        }
+      }
+      return printTable(updates, models);
+    }
+    if (arg == "--dump" && i + 1 < argc) return dumpScenes(argv[i + 1]);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
