@@ -96,6 +96,11 @@ struct Scene {
   std::unique_ptr<mbot::sim::World> world;
   Pose2D pose;
   common::LaserRays scan;
+  // Lost-robot check: the defaults (0.05 m, 0.95) suit 0.05 m maps. On a 0.1 m map a simulated
+  // scan from the true pose fits at about 0.35 with them, so the filter would call itself lost
+  // and run the global search on every update; the Willow scene widens them to stay tracking.
+  double fit_sigma_m = 0.05;
+  double lost_fit = 0.95;
 };
 
 int hitCount(const common::LaserRays& scan) {
@@ -120,7 +125,7 @@ std::string datasetsDir() {
 }
 
 // The Willow Garage map (566 x 608 at 0.1 m, a 1.4 MB float table): the pose is the free cell,
-// on a fixed 2 m lattice, whose scan has the most hits. Empty name when the map is absent.
+// on a fixed 2 m lattice, whose scan has the most rays ending on occupied (not unknown) cells. Empty name when the map is absent.
 Scene willowScene() {
   Scene s;
   std::string error;
@@ -130,6 +135,8 @@ Scene willowScene() {
     return s;
   }
   s.name = "willow";
+  s.fit_sigma_m = 0.1;
+  s.lost_fit = 0.3;
   s.world = std::make_unique<mbot::sim::World>(s.map);
   int best = -1;
   for (int row = 10; row < s.map.height; row += 20) {
@@ -139,7 +146,18 @@ Scene willowScene() {
       s.world->cellToWorld(col, row, &x, &y);
       const Pose2D p{x, y, 0.3};
       const common::LaserRays scan = scanAt(*s.world, p);
-      const int hits = hitCount(scan);
+      // Rays ending on an occupied (not unknown) cell: a pose inside the building.
+      int hits = 0;
+      for (const auto& r : scan.rays) {
+        if (!r.hit) continue;
+        const double len = std::hypot(r.end_x, r.end_y);
+        const double k = (len + 0.5 * s.map.resolution_m) / std::max(len, 1e-9);
+        const double a = p.theta;
+        const double wx = p.x + k * (std::cos(a) * r.end_x - std::sin(a) * r.end_y);
+        const double wy = p.y + k * (std::sin(a) * r.end_x + std::cos(a) * r.end_y);
+        int c = 0, rr = 0;
+        if (s.world->worldToCell(wx, wy, &c, &rr) && s.map.at(c, rr) >= 50) ++hits;
+      }
       if (hits > best) {
         best = hits;
         s.pose = p;
@@ -198,14 +216,16 @@ struct FilterRun {
   slam::ParticleFilter pf;
   int step = 0;
   FilterRun(const Scene& scene, int particles, int beams, int which)
-      : s(scene), model(makeModel(scene.map, which, beams)), pf(options(particles), 1) {
+      : s(scene), model(makeModel(scene.map, which, beams)), pf(options(scene, particles), 1) {
     pf.setFreeSpace(s.map);
     pf.initializeAroundPose(s.pose, 0.1, 0.1, 0.05);
     pf.update({0, 0, 0}, s.scan, model.get());
   }
-  static slam::ParticleFilterOptions options(int particles) {
+  static slam::ParticleFilterOptions options(const Scene& scene, int particles) {
     slam::ParticleFilterOptions o;
     o.num_particles = particles;
+    o.fit_sigma_m = scene.fit_sigma_m;
+    o.lost_fit = scene.lost_fit;
     return o;
   }
   // Odometry alternates 1 cm forward / back so every update passes the gates.
@@ -325,6 +345,10 @@ int printTable(int updates, const std::vector<int>& models) {
           std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
           const double ms = 1e3 * t[t.size() / 2];
           const int rays = run.pf.lastUpdate().rays_used;
+          if (std::getenv("MCL_BENCH_DEBUG")) {
+            const auto& u = run.pf.lastUpdate();
+            std::printf("fit %.3f lost %d random %d search %d\n", u.fit, u.lost, u.random_particles, u.search_particles);
+          }
           std::printf("%-7s %-18s %9d %6d %6d %10.4f %10.2f\n", s.name.c_str(), modelName(which),
                       particles, beams, rays, ms,
                       1e6 * ms / (static_cast<double>(particles) * rays));
