@@ -23,16 +23,20 @@ constexpr double kPi = 3.14159265358979323846;
 // A LikelihoodField with a random table: values in [lo, 0], off-map value -8.
 class RandomField : public LikelihoodField {
  public:
+  // options_first: the ray options are set before the table is built, as the sensor models do
+  // (an x86 build then keeps the bilinear loop's corner table); false: after, so the bilinear
+  // SSE2 loop reads the plain table.
   RandomField(int width, int height, double resolution_m, const Pose2D& origin, bool interpolate,
-              float lo, std::mt19937* rng) {
+              float lo, std::mt19937* rng, bool options_first = true) {
+    RaySelectionOptions rays;
+    rays.interpolate = interpolate;
+    if (options_first) setRayOptions(rays);
     resetGeometry(width, height, resolution_m, origin, -8.0f);
     std::uniform_real_distribution<float> value(lo, 0.0f);
     for (int row = 0; row < height; ++row) {
-      for (int col = 0; col < width; ++col) mutableCell(col, row) = value(*rng);
+      for (int col = 0; col < width; ++col) setCell(col, row, value(*rng));
     }
-    RaySelectionOptions rays;
-    rays.interpolate = interpolate;
-    setRayOptions(rays);
+    if (!options_first) setRayOptions(rays);
   }
 };
 
@@ -82,7 +86,7 @@ Case randomCase(const LikelihoodField& f, size_t n, bool avoid_cell_edges, std::
 
 // Runs many random cases on a few random maps and checks the two loops agree within
 // n * tol_per_ray; returns the largest |difference| / n seen.
-double compareLoops(bool interpolate, double tol_per_ray) {
+double compareLoops(bool interpolate, double tol_per_ray, bool options_first = true) {
   std::mt19937 rng(interpolate ? 1234u : 4321u);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   double worst = 0.0;
@@ -93,7 +97,12 @@ double compareLoops(bool interpolate, double tol_per_ray) {
     const double res = map % 2 == 0 ? 0.05 : 0.025 + unit(rng) * 0.1;
     const Pose2D origin{(unit(rng) - 0.5) * 20.0, (unit(rng) - 0.5) * 20.0,
                         map < 2 ? 0.0 : (unit(rng) * 2.0 - 1.0) * kPi};
-    const RandomField field(width, height, res, origin, interpolate, -10.0f, &rng);
+    const RandomField field(width, height, res, origin, interpolate, -10.0f, &rng, options_first);
+#if defined(__SSE2__)
+    EXPECT_EQ(field.hasCornerTable(), interpolate && options_first);
+#else
+    EXPECT_FALSE(field.hasCornerTable());
+#endif
     for (int k = 0; k < 400; ++k) {
       const size_t n = static_cast<size_t>(unit(rng) * 181);  // 0..180, any remainder mod 4
       const Case c = randomCase(field, n, !interpolate, &rng);
@@ -145,6 +154,12 @@ TEST(LikelihoodSimdTest, NearestCellMatchesScalar) {
 // Allowed: 2e-5 cells' worth per ray (the largest seen is about 1/10 of the tolerance).
 TEST(LikelihoodSimdTest, InterpolatedMatchesScalar) {
   const double worst = compareLoops(true, 1e-6 * 10.0 + 2e-5 * 10.0);
+  RecordProperty("worst_per_ray", std::to_string(worst));
+}
+
+// The same through the bilinear loop that reads the plain table (no corner table).
+TEST(LikelihoodSimdTest, InterpolatedWithoutCornerTableMatchesScalar) {
+  const double worst = compareLoops(true, 1e-6 * 10.0 + 2e-5 * 10.0, false);
   RecordProperty("worst_per_ray", std::to_string(worst));
 }
 

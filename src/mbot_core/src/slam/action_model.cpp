@@ -91,8 +91,60 @@ geometry::Pose2D ActionModel::sample(const geometry::Pose2D& particle, const Mot
           geometry::wrapAngle(particle.theta + inc.dtheta_rad + e1 + e3)};
 }
 
+namespace {
+
+// A pair of independent standard normals from two uniforms (Box-Muller, both outputs used: one
+// log, one sqrt and one sincos per two normals, where common::gaussian() spends one of each per
+// normal).
+inline void gaussianPair(std::mt19937_64& rng, double* a, double* b) {
+  const double u1 = 1.0 - common::uniform01(rng);  // (0, 1]: log() stays finite
+  const double u2 = common::uniform01(rng);
+  const double r = std::sqrt(-2.0 * std::log(u1));
+  const double phi = 2.0 * M_PI * u2;
+  *a = r * std::cos(phi);
+  *b = r * std::sin(phi);
+}
+
+// geometry::wrapAngle() with its result for angles already in (-pi, pi] (the common case: a
+// wrapped heading plus a small increment) taken without the remainder() call; same values.
+inline double wrapFast(double a) { return a > -M_PI && a <= M_PI ? a : geometry::wrapAngle(a); }
+
+}  // namespace
+
 void ActionModel::apply(ParticleVector* particles, std::mt19937_64& rng) const {
-  for (Particle& p : *particles) p.pose = sample(p.pose, rng);
+  // sample() per particle with the per-update terms hoisted and the three normals of each
+  // particle drawn in Box-Muller pairs (three pairs per two particles).
+  const MotionIncrement& inc = increment_;
+  const double rot2 = geometry::angleDiff(inc.dtheta_rad, inc.alpha_rad);
+  const double min_var_theta = options_.min_std_theta_rad * options_.min_std_theta_rad;
+  const double min_var_xy = options_.min_std_xy_m * options_.min_std_xy_m;
+  const double sd1 = std::sqrt(options_.k1 * std::abs(inc.alpha_rad) + min_var_theta);
+  const double sd2 = std::sqrt(options_.k2 * std::abs(inc.ds_m) + min_var_xy);
+  const double sd3 = std::sqrt(options_.k1 * std::abs(rot2) + min_var_theta);
+  auto move = [&](geometry::Pose2D* p, double n1, double n2, double n3) {
+    const double e1 = sd1 * n1;
+    const double e3 = sd3 * n3;
+    const double heading = p->theta + inc.alpha_rad + e1;
+    const double ds = inc.ds_m + sd2 * n2;
+    *p = {p->x + ds * std::cos(heading), p->y + ds * std::sin(heading),
+          wrapFast(p->theta + inc.dtheta_rad + e1 + e3)};
+  };
+  const size_t n = particles->size();
+  Particle* ps = particles->data();
+  size_t i = 0;
+  double g[6];
+  for (; i + 2 <= n; i += 2) {
+    gaussianPair(rng, &g[0], &g[1]);
+    gaussianPair(rng, &g[2], &g[3]);
+    gaussianPair(rng, &g[4], &g[5]);
+    move(&ps[i].pose, g[0], g[1], g[2]);
+    move(&ps[i + 1].pose, g[3], g[4], g[5]);
+  }
+  if (i < n) {
+    gaussianPair(rng, &g[0], &g[1]);
+    gaussianPair(rng, &g[2], &g[3]);
+    move(&ps[i].pose, g[0], g[1], g[2]);
+  }
 }
 
 void ActionModel::reset() {

@@ -7,6 +7,7 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>  // baseline on x86-64: no -march flag needed
+#include <xmmintrin.h>
 #elif defined(__ARM_NEON) || defined(__aarch64__)
 #include <arm_neon.h>  // baseline on aarch64 (Raspberry Pi 4): no -march flag needed
 #define MBOT_LIKELIHOOD_NEON 1
@@ -18,6 +19,14 @@ namespace {
 bool finitePose(const geometry::Pose2D& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
 }
+
+#if defined(__SSE2__)
+// (cell[0], cell[1], cell[stride], cell[stride + 1]) in two 64-bit loads (__m64 may alias float).
+inline __m128 quadAt(const float* cell, int stride) {
+  const __m128 low = _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(cell));
+  return _mm_loadh_pi(low, reinterpret_cast<const __m64*>(cell + stride));
+}
+#endif
 
 #if defined(MBOT_LIKELIHOOD_NEON)
 // The pose's grid offset and rotation and the clamp limits, broadcast for both NEON loops.
@@ -99,6 +108,12 @@ void LikelihoodField::resetGeometry(int width, int height, double resolution_m,
   off_map_ = off_map_log_likelihood;
   const size_t stride = static_cast<size_t>(width) + 2;
   table_.assign(stride * (static_cast<size_t>(height) + 2), off_map_log_likelihood);
+  pairs_.clear();
+#if defined(__SSE2__)
+  if (rays_.interpolate && table_.size() < (size_t{1} << 22)) {
+    pairs_.assign(2 * table_.size(), off_map_log_likelihood);
+  }
+#endif
 }
 
 float LikelihoodField::cellLogLikelihood(int col, int row) const {
@@ -253,7 +268,43 @@ double LikelihoodField::interpolatedSum(const float* ex, const float* ey, size_t
   size_t i = 0;
   double total = 0.0;
 #if defined(__SSE2__)
-  if (simd && table_.size() < (size_t{1} << 24)) {
+  if (simd && !pairs_.empty()) {
+    // As the loop below, with the four corners of a ray in one 16-byte load from pairs_.
+    const float* pairs = pairs_.data();
+    const __m128 vpx = _mm_set1_ps(px - half), vpy = _mm_set1_ps(py - half);
+    const __m128 vc = _mm_set1_ps(c), vs = _mm_set1_ps(s);
+    const __m128 zero = _mm_setzero_ps();
+    const __m128 vumax = _mm_set1_ps(umax), vvmax = _mm_set1_ps(vmax);
+    const __m128 vstride = _mm_set1_ps(static_cast<float>(stride));
+    __m128 acc = _mm_setzero_ps();
+    alignas(16) int32_t idx[4];
+    for (; i + 4 <= n; i += 4) {
+      const __m128 x = _mm_loadu_ps(ex + i);
+      const __m128 y = _mm_loadu_ps(ey + i);
+      __m128 u = _mm_add_ps(vpx, _mm_sub_ps(_mm_mul_ps(vc, x), _mm_mul_ps(vs, y)));
+      __m128 v = _mm_add_ps(vpy, _mm_add_ps(_mm_mul_ps(vs, x), _mm_mul_ps(vc, y)));
+      u = _mm_min_ps(_mm_max_ps(u, zero), vumax);
+      v = _mm_min_ps(_mm_max_ps(v, zero), vvmax);
+      const __m128 fu = _mm_cvtepi32_ps(_mm_cvttps_epi32(u));
+      const __m128 fv = _mm_cvtepi32_ps(_mm_cvttps_epi32(v));
+      const __m128 du = _mm_sub_ps(u, fu);
+      const __m128 dv = _mm_sub_ps(v, fv);
+      _mm_store_si128(reinterpret_cast<__m128i*>(idx),
+                      _mm_slli_epi32(_mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(fv, vstride), fu)), 1));
+      // Each load is (t00, t01, t10, t11) of one ray; transposed, one vector per corner.
+      __m128 t00 = _mm_loadu_ps(pairs + idx[0]);
+      __m128 t01 = _mm_loadu_ps(pairs + idx[1]);
+      __m128 t10 = _mm_loadu_ps(pairs + idx[2]);
+      __m128 t11 = _mm_loadu_ps(pairs + idx[3]);
+      _MM_TRANSPOSE4_PS(t00, t01, t10, t11);
+      const __m128 bottom = _mm_add_ps(t00, _mm_mul_ps(du, _mm_sub_ps(t10, t00)));
+      const __m128 top = _mm_add_ps(t01, _mm_mul_ps(du, _mm_sub_ps(t11, t01)));
+      acc = _mm_add_ps(acc, _mm_add_ps(bottom, _mm_mul_ps(dv, _mm_sub_ps(top, bottom))));
+    }
+    alignas(16) float lanes[4];
+    _mm_store_ps(lanes, acc);
+    total = static_cast<double>(lanes[0]) + lanes[1] + lanes[2] + lanes[3];
+  } else if (simd && table_.size() < (size_t{1} << 24)) {
     const __m128 vpx = _mm_set1_ps(px - half), vpy = _mm_set1_ps(py - half);
     const __m128 vc = _mm_set1_ps(c), vs = _mm_set1_ps(s);
     const __m128 zero = _mm_setzero_ps();
@@ -274,13 +325,13 @@ double LikelihoodField::interpolatedSum(const float* ex, const float* ey, size_t
       const __m128 dv = _mm_sub_ps(v, fv);
       _mm_store_si128(reinterpret_cast<__m128i*>(idx),
                       _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(fv, vstride), fu)));
-      const __m128 t00 = _mm_setr_ps(table[idx[0]], table[idx[1]], table[idx[2]], table[idx[3]]);
-      const __m128 t10 =
-          _mm_setr_ps(table[idx[0] + 1], table[idx[1] + 1], table[idx[2] + 1], table[idx[3] + 1]);
-      const __m128 t01 = _mm_setr_ps(table[idx[0] + stride], table[idx[1] + stride],
-                                     table[idx[2] + stride], table[idx[3] + stride]);
-      const __m128 t11 = _mm_setr_ps(table[idx[0] + stride + 1], table[idx[1] + stride + 1],
-                                     table[idx[2] + stride + 1], table[idx[3] + stride + 1]);
+      // Per ray two 64-bit loads, the cell pair of its row and of the row above, give
+      // (t00, t10, t01, t11); a 4 x 4 transpose turns the four rays' into one vector per corner.
+      __m128 t00 = quadAt(table + idx[0], stride);
+      __m128 t10 = quadAt(table + idx[1], stride);
+      __m128 t01 = quadAt(table + idx[2], stride);
+      __m128 t11 = quadAt(table + idx[3], stride);
+      _MM_TRANSPOSE4_PS(t00, t10, t01, t11);
       const __m128 bottom = _mm_add_ps(t00, _mm_mul_ps(du, _mm_sub_ps(t10, t00)));
       const __m128 top = _mm_add_ps(t01, _mm_mul_ps(du, _mm_sub_ps(t11, t01)));
       acc = _mm_add_ps(acc, _mm_add_ps(bottom, _mm_mul_ps(dv, _mm_sub_ps(top, bottom))));

@@ -453,13 +453,19 @@ UpdateResult ParticleFilter::update(const geometry::Pose2D& odom, const common::
   const double inv_rays = 1.0 / static_cast<double>(scan_.size());
   double w_avg = 0.0;
   double max_lw = -std::numeric_limits<double>::infinity();
+  // After resampling every prior is 1 / N: its log is taken once, not per particle.
+  double last_prior = 0.0, last_log_prior = 0.0;
   for (size_t i = 0; i < n; ++i) {
     const double ll = log_likelihoods_[i];
     const double prior = particles_[i].weight;
     double lw = -std::numeric_limits<double>::infinity();
     if (std::isfinite(ll) && usableWeight(prior)) {
       w_avg += prior * std::exp(ll * inv_rays);
-      lw = std::log(prior) + ll;
+      if (prior != last_prior) {
+        last_prior = prior;
+        last_log_prior = std::log(prior);
+      }
+      lw = last_log_prior + ll;
     }
     log_likelihoods_[i] = lw;
     max_lw = std::max(max_lw, lw);

@@ -70,7 +70,7 @@ void SimplifiedLikelihoodField::fillTable(const common::CellBox& cells,
           if (down > 0.0f) q = zeta * down;
         }
       }
-      mutableCell(col, row) = q * inv_t;
+      setCell(col, row, q * inv_t);
     }
   }
 }
@@ -189,7 +189,7 @@ void GaussianLikelihoodField::updateMap(const common::LogOddsGrid& grid,
     for (int col = out.min_col; col <= out.max_col; ++col) {
       const float v = src[col - win.min_col];
       dst[col] = v;
-      mutableCell(col, row) = lut_[static_cast<size_t>(v)];
+      setCell(col, row, lut_[static_cast<size_t>(v)]);
     }
   }
 }
@@ -228,7 +228,7 @@ void GaussianLikelihoodField::buildTable(int width, int height, double resolutio
   for (int row = 0; row < height; ++row) {
     const float* d2 = &squared_distance_[static_cast<size_t>(row) * width];
     for (int col = 0; col < width; ++col) {
-      mutableCell(col, row) = lut_[static_cast<size_t>(d2[col])];
+      setCell(col, row, lut_[static_cast<size_t>(d2[col])]);
     }
   }
 }

@@ -85,7 +85,10 @@ class ActionModel {
   // The same for an explicit increment.
   geometry::Pose2D sample(const geometry::Pose2D& particle, const MotionIncrement& inc,
                           std::mt19937_64& rng) const;
-  // sample() applied in place to every particle's pose, in order (weights untouched).
+  // Every particle's pose moved in place by a sample of the same distribution as sample()
+  // (weights untouched), deterministic given `rng`. Faster than calling sample() per particle:
+  // the per-update terms are computed once and the normals are drawn in Box-Muller pairs, so
+  // the random stream (not the distribution) differs from sample()'s.
   void apply(ParticleVector* particles, std::mt19937_64& rng) const;
 
   // Forgets the odometry reference: the next updateOdometry() initializes again.

@@ -75,6 +75,8 @@ class LikelihoodField {
   // For tests and benchmarks: the vectorised loop logLikelihood() takes on this build, "sse2"
   // (x86), "neon" (ARM) or "scalar" (none).
   static const char* simdPath();
+  // For tests: whether the bilinear SSE2 loop's corner table (pairs_) was built.
+  bool hasCornerTable() const { return !pairs_.empty(); }
 
  protected:
   LikelihoodField() = default;
@@ -85,9 +87,14 @@ class LikelihoodField {
   // Sets the geometry and resizes the table (contents unspecified; the caller fills it).
   void resetGeometry(int width, int height, double resolution_m, const geometry::Pose2D& origin,
                      float off_map_log_likelihood);
-  // Table entry of in-map cell (col, row) (for filling it after resetGeometry()).
-  float& mutableCell(int col, int row) {
-    return table_[(static_cast<size_t>(row) + 1) * (width_ + 2) + col + 1];
+  // Sets the table entry of in-map cell (col, row) (for filling it after resetGeometry()).
+  void setCell(int col, int row, float value) {
+    const size_t k = (static_cast<size_t>(row) + 1) * (width_ + 2) + col + 1;
+    table_[k] = value;
+    if (!pairs_.empty()) {
+      pairs_[2 * k] = value;
+      pairs_[2 * (k - (width_ + 2)) + 1] = value;
+    }
   }
   void setRayOptions(const RaySelectionOptions& rays) { rays_ = rays; }
 
@@ -106,6 +113,10 @@ class LikelihoodField {
   float off_map_ = 0.0f;
   RaySelectionOptions rays_;
   std::vector<float> table_;  // (width + 2) x (height + 2): a border of off-map cells
+  // The bilinear SSE2 loop's copy (x86 builds with interpolate, tables under 2^22 cells): for
+  // bordered cell k = row * (width + 2) + col, pairs_[2k] = table_[k] and pairs_[2k + 1] = the
+  // cell above, so one 16-byte load at pairs_[2k] reads all four corners of a bilinear lookup.
+  std::vector<float> pairs_;
 };
 
 }  // namespace mbot::slam
