@@ -93,16 +93,19 @@ geometry::Pose2D ActionModel::sample(const geometry::Pose2D& particle, const Mot
 
 namespace {
 
-// A pair of independent standard normals from two uniforms (Box-Muller, both outputs used: one
-// log, one sqrt and one sincos per two normals, where common::gaussian() spends one of each per
-// normal).
+// A pair of independent standard normals (Marsaglia's polar method: a point uniform in the unit
+// disc by rejection, about 1.27 tries; one log, one sqrt and no trigonometry per two normals,
+// where common::gaussian() spends a log, a sqrt and a cos per normal).
 inline void gaussianPair(std::mt19937_64& rng, double* a, double* b) {
-  const double u1 = 1.0 - common::uniform01(rng);  // (0, 1]: log() stays finite
-  const double u2 = common::uniform01(rng);
-  const double r = std::sqrt(-2.0 * std::log(u1));
-  const double phi = 2.0 * M_PI * u2;
-  *a = r * std::cos(phi);
-  *b = r * std::sin(phi);
+  double x = 0.0, y = 0.0, r2 = 0.0;
+  do {
+    x = 2.0 * common::uniform01(rng) - 1.0;
+    y = 2.0 * common::uniform01(rng) - 1.0;
+    r2 = x * x + y * y;
+  } while (r2 >= 1.0 || r2 == 0.0);
+  const double f = std::sqrt(-2.0 * std::log(r2) / r2);
+  *a = x * f;
+  *b = y * f;
 }
 
 // geometry::wrapAngle() with its result for angles already in (-pi, pi] (the common case: a
@@ -113,7 +116,7 @@ inline double wrapFast(double a) { return a > -M_PI && a <= M_PI ? a : geometry:
 
 void ActionModel::apply(ParticleVector* particles, std::mt19937_64& rng) const {
   // sample() per particle with the per-update terms hoisted and the three normals of each
-  // particle drawn in Box-Muller pairs (three pairs per two particles).
+  // particle drawn in pairs (three pairs per two particles).
   const MotionIncrement& inc = increment_;
   const double rot2 = geometry::angleDiff(inc.dtheta_rad, inc.alpha_rad);
   const double min_var_theta = options_.min_std_theta_rad * options_.min_std_theta_rad;

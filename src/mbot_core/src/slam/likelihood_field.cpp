@@ -8,6 +8,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>  // baseline on x86-64: no -march flag needed
 #include <xmmintrin.h>
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#include <immintrin.h>  // the AVX2 loop, compiled with a target attribute, run if the CPU has it
+#endif
 #elif defined(__ARM_NEON) || defined(__aarch64__)
 #include <arm_neon.h>  // baseline on aarch64 (Raspberry Pi 4): no -march flag needed
 #define MBOT_LIKELIHOOD_NEON 1
@@ -25,6 +28,71 @@ bool finitePose(const geometry::Pose2D& p) {
 inline __m128 quadAt(const float* cell, int stride) {
   const __m128 low = _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(cell));
   return _mm_loadh_pi(low, reinterpret_cast<const __m64*>(cell + stride));
+}
+#endif
+
+#if defined(__SSE2__) && defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define MBOT_LIKELIHOOD_AVX2 1
+// Whether this CPU runs the AVX2 loop below (checked once; the build's baseline stays SSE2).
+bool cpuHasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+// Rays k and k + 4 in one register (low / high lane): (t00, t01, t10, t11) each.
+__attribute__((target("avx2"))) inline __m256 quads(const float* pairs, const int32_t* idx, int k) {
+  return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(pairs + idx[k])),
+                              _mm_loadu_ps(pairs + idx[k + 4]), 1);
+}
+
+// The bilinear loop over the corner table, eight rays at a time, for i + 8 <= n; returns the
+// sum and sets *done to the rays consumed. The same float operations per ray as the SSE2 loop
+// (no FMA: the compiler may not fuse them without the fma target), so only the summation order
+// differs.
+__attribute__((target("avx2"))) double avx2Bilinear(const float* pairs, const float* ex,
+                                                    const float* ey, size_t n, float px, float py,
+                                                    float c, float s, float umax, float vmax,
+                                                    int stride, size_t* done) {
+  const __m256 vpx = _mm256_set1_ps(px), vpy = _mm256_set1_ps(py);
+  const __m256 vc = _mm256_set1_ps(c), vs = _mm256_set1_ps(s);
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 vumax = _mm256_set1_ps(umax), vvmax = _mm256_set1_ps(vmax);
+  const __m256 vstride = _mm256_set1_ps(static_cast<float>(stride));
+  __m256 acc = _mm256_setzero_ps();
+  alignas(32) int32_t idx[8];
+  size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256 x = _mm256_loadu_ps(ex + i);
+    const __m256 y = _mm256_loadu_ps(ey + i);
+    __m256 u = _mm256_add_ps(vpx, _mm256_sub_ps(_mm256_mul_ps(vc, x), _mm256_mul_ps(vs, y)));
+    __m256 v = _mm256_add_ps(vpy, _mm256_add_ps(_mm256_mul_ps(vs, x), _mm256_mul_ps(vc, y)));
+    u = _mm256_min_ps(_mm256_max_ps(u, zero), vumax);
+    v = _mm256_min_ps(_mm256_max_ps(v, zero), vvmax);
+    const __m256 fu = _mm256_cvtepi32_ps(_mm256_cvttps_epi32(u));
+    const __m256 fv = _mm256_cvtepi32_ps(_mm256_cvttps_epi32(v));
+    const __m256 du = _mm256_sub_ps(u, fu);
+    const __m256 dv = _mm256_sub_ps(v, fv);
+    _mm256_store_si256(
+        reinterpret_cast<__m256i*>(idx),
+        _mm256_slli_epi32(_mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(fv, vstride), fu)), 1));
+    const __m256 r0 = quads(pairs, idx, 0), r1 = quads(pairs, idx, 1);
+    const __m256 r2 = quads(pairs, idx, 2), r3 = quads(pairs, idx, 3);
+    const __m256 lo01 = _mm256_unpacklo_ps(r0, r1), lo23 = _mm256_unpacklo_ps(r2, r3);
+    const __m256 hi01 = _mm256_unpackhi_ps(r0, r1), hi23 = _mm256_unpackhi_ps(r2, r3);
+    const __m256 t00 = _mm256_shuffle_ps(lo01, lo23, 0x44);
+    const __m256 t01 = _mm256_shuffle_ps(lo01, lo23, 0xEE);
+    const __m256 t10 = _mm256_shuffle_ps(hi01, hi23, 0x44);
+    const __m256 t11 = _mm256_shuffle_ps(hi01, hi23, 0xEE);
+    const __m256 bottom = _mm256_add_ps(t00, _mm256_mul_ps(du, _mm256_sub_ps(t10, t00)));
+    const __m256 top = _mm256_add_ps(t01, _mm256_mul_ps(du, _mm256_sub_ps(t11, t01)));
+    acc = _mm256_add_ps(acc, _mm256_add_ps(bottom, _mm256_mul_ps(dv, _mm256_sub_ps(top, bottom))));
+  }
+  alignas(32) float lanes[8];
+  _mm256_store_ps(lanes, acc);
+  double total = 0.0;
+  for (float lane : lanes) total += lane;
+  *done = i;
+  return total;
 }
 #endif
 
@@ -269,8 +337,14 @@ double LikelihoodField::interpolatedSum(const float* ex, const float* ey, size_t
   double total = 0.0;
 #if defined(__SSE2__)
   if (simd && !pairs_.empty()) {
-    // As the loop below, with the four corners of a ray in one 16-byte load from pairs_.
+    // As the loop below, with the four corners of a ray in one 16-byte load from pairs_ (eight
+    // rays at a time first on a CPU with AVX2).
     const float* pairs = pairs_.data();
+#if defined(MBOT_LIKELIHOOD_AVX2)
+    if (n >= 8 && cpuHasAvx2()) {
+      total += avx2Bilinear(pairs, ex, ey, n, px - half, py - half, c, s, umax, vmax, stride, &i);
+    }
+#endif
     const __m128 vpx = _mm_set1_ps(px - half), vpy = _mm_set1_ps(py - half);
     const __m128 vc = _mm_set1_ps(c), vs = _mm_set1_ps(s);
     const __m128 zero = _mm_setzero_ps();
@@ -303,7 +377,7 @@ double LikelihoodField::interpolatedSum(const float* ex, const float* ey, size_t
     }
     alignas(16) float lanes[4];
     _mm_store_ps(lanes, acc);
-    total = static_cast<double>(lanes[0]) + lanes[1] + lanes[2] + lanes[3];
+    total += static_cast<double>(lanes[0]) + lanes[1] + lanes[2] + lanes[3];
   } else if (simd && table_.size() < (size_t{1} << 24)) {
     const __m128 vpx = _mm_set1_ps(px - half), vpy = _mm_set1_ps(py - half);
     const __m128 vc = _mm_set1_ps(c), vs = _mm_set1_ps(s);

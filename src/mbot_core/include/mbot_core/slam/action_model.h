@@ -87,8 +87,8 @@ class ActionModel {
                           std::mt19937_64& rng) const;
   // Every particle's pose moved in place by a sample of the same distribution as sample()
   // (weights untouched), deterministic given `rng`. Faster than calling sample() per particle:
-  // the per-update terms are computed once and the normals are drawn in Box-Muller pairs, so
-  // the random stream (not the distribution) differs from sample()'s.
+  // the per-update terms are computed once and the normals are drawn in pairs (Marsaglia's polar
+  // method), so the random stream (not the distribution) differs from sample()'s.
   void apply(ParticleVector* particles, std::mt19937_64& rng) const;
 
   // Forgets the odometry reference: the next updateOdometry() initializes again.
