@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../src/slam/sincos.h"
 #include "mbot_core/slam/likelihood_field.h"
 
 namespace mbot::slam {
@@ -176,6 +177,36 @@ TEST(LikelihoodSimdTest, NonFinitePoseAndNoMapMatchScalar) {
     EXPECT_DOUBLE_EQ(field.logLikelihood(c.scan, far), -8.0 * 37);
     EXPECT_DOUBLE_EQ(field.scalarLogLikelihood(c.scan, far), -8.0 * 37);
   }
+}
+
+}  // namespace
+}  // namespace mbot::slam
+
+namespace mbot::slam {
+namespace {
+
+// The filter's sinCos (src/slam/sincos.h) against libm: angles of any quadrant, the wrapped
+// range, large and non-finite arguments.
+TEST(LikelihoodSimdTest, SinCosMatchesLibm) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> angle(-50.0, 50.0);
+  double worst = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    const double x = k < 100000 ? angle(rng) : (k - 150000) * (kPi / 100000.0);
+    double s = 0.0, c = 0.0;
+    detail::sinCos(x, &s, &c);
+    worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
+  }
+  EXPECT_LT(worst, 4e-16);
+  for (double x : {0.0, -0.0, kPi / 4, kPi / 2, kPi, -kPi, 1e6, -3e7}) {
+    double s = 0.0, c = 0.0;
+    detail::sinCos(x, &s, &c);
+    EXPECT_NEAR(s, std::sin(x), 4e-16) << x;
+    EXPECT_NEAR(c, std::cos(x), 4e-16) << x;
+  }
+  double s = 0.0, c = 0.0;
+  detail::sinCos(std::numeric_limits<double>::quiet_NaN(), &s, &c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
 }
 
 }  // namespace

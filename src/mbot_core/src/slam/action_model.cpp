@@ -5,6 +5,7 @@
 
 #include "mbot_core/common/random.h"
 #include "mbot_core/geometry/angles.h"
+#include "sincos.h"
 
 namespace mbot::slam {
 namespace {
@@ -129,8 +130,9 @@ void ActionModel::apply(ParticleVector* particles, std::mt19937_64& rng) const {
     const double e3 = sd3 * n3;
     const double heading = p->theta + inc.alpha_rad + e1;
     const double ds = inc.ds_m + sd2 * n2;
-    *p = {p->x + ds * std::cos(heading), p->y + ds * std::sin(heading),
-          wrapFast(p->theta + inc.dtheta_rad + e1 + e3)};
+    double sh = 0.0, ch = 0.0;
+    detail::sinCos(heading, &sh, &ch);
+    *p = {p->x + ds * ch, p->y + ds * sh, wrapFast(p->theta + inc.dtheta_rad + e1 + e3)};
   };
   const size_t n = particles->size();
   Particle* ps = particles->data();

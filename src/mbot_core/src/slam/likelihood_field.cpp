@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "sincos.h"
+
 #if defined(__SSE2__)
 #include <emmintrin.h>  // baseline on x86-64: no -march flag needed
 #include <xmmintrin.h>
@@ -237,8 +239,10 @@ double LikelihoodField::score(const PreparedScan& scan, const geometry::Pose2D& 
   // anyway (a body more than 1e6 cells away cannot see the map with a finite-range laser).
   const float px = static_cast<float>(std::clamp(gx * inv_res + 1.0, -1e6, 1e6));
   const float py = static_cast<float>(std::clamp(gy * inv_res + 1.0, -1e6, 1e6));
-  const float c = static_cast<float>(std::cos(gth) * inv_res);
-  const float s = static_cast<float>(std::sin(gth) * inv_res);
+  double sin_gth = 0.0, cos_gth = 0.0;
+  detail::sinCos(gth, &sin_gth, &cos_gth);
+  const float c = static_cast<float>(cos_gth * inv_res);
+  const float s = static_cast<float>(sin_gth * inv_res);
 
   const float* ex = scan.end_x.data();
   const float* ey = scan.end_y.data();

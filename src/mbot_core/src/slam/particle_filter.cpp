@@ -8,6 +8,7 @@
 
 #include "mbot_core/common/random.h"
 #include "mbot_core/geometry/angles.h"
+#include "sincos.h"
 
 namespace mbot::slam {
 namespace {
@@ -347,8 +348,10 @@ void ParticleFilter::computeEstimate() {
     const double w = uniform ? 1.0 / k : p.weight / sw;
     x += w * p.pose.x;
     y += w * p.pose.y;
-    s += w * std::sin(p.pose.theta);
-    c += w * std::cos(p.pose.theta);
+    double st = 0.0, ct = 0.0;
+    detail::sinCos(p.pose.theta, &st, &ct);
+    s += w * st;
+    c += w * ct;
   }
   estimate_ = {x, y, std::atan2(s, c)};
 }
