@@ -1,6 +1,7 @@
 #include "mbot_core/slam/action_model.h"
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "mbot_core/common/random.h"
@@ -98,12 +99,16 @@ namespace {
 // disc by rejection, about 1.27 tries; one log, one sqrt and no trigonometry per two normals,
 // where common::gaussian() spends a log, a sqrt and a cos per normal).
 inline void gaussianPair(std::mt19937_64& rng, double* a, double* b) {
+  // Both coordinates from one 64-bit draw (32 bits each, centred on the 2^-32 grid so the
+  // square is symmetric about 0).
+  constexpr double kScale = 2.0 / 4294967296.0;  // 2^-31
   double x = 0.0, y = 0.0, r2 = 0.0;
   do {
-    x = 2.0 * common::uniform01(rng) - 1.0;
-    y = 2.0 * common::uniform01(rng) - 1.0;
+    const uint64_t bits = rng();
+    x = (static_cast<double>(bits >> 32) + 0.5) * kScale - 1.0;
+    y = (static_cast<double>(bits & 0xffffffffu) + 0.5) * kScale - 1.0;
     r2 = x * x + y * y;
-  } while (r2 >= 1.0 || r2 == 0.0);
+  } while (r2 >= 1.0);
   const double f = std::sqrt(-2.0 * std::log(r2) / r2);
   *a = x * f;
   *b = y * f;
