@@ -8,6 +8,7 @@
 //                                          ray, by map, model (digits, default 23), particles,
 //                                          beams
 //   mcl_bench --dump DIR                   the scenes as text for the amcl comparison harness
+//   MCL_BENCH_DEBUG=1 with --table: also each run's last fit / lost / injected / search counts
 #include <benchmark/benchmark.h>
 #include <time.h>
 
@@ -96,9 +97,11 @@ struct Scene {
   std::unique_ptr<mbot::sim::World> world;
   Pose2D pose;
   common::LaserRays scan;
-  // Lost-robot check: the defaults (0.05 m, 0.95) suit 0.05 m maps. On a 0.1 m map a simulated
-  // scan from the true pose fits at about 0.35 with them, so the filter would call itself lost
-  // and run the global search on every update; the Willow scene widens them to stay tracking.
+  // Lost-robot check. The scans are cast in sim::World, where unknown cells are solid; Willow
+  // has unknown pixels inside the building that no sensor model counts as walls, so with the
+  // defaults (0.05 m, 0.95) a scan from the true pose fits at about 0.35 and the filter would
+  // call itself lost and run the global search on every update. The Willow scene widens them
+  // so the timed updates are tracking ones, as amcl's are.
   double fit_sigma_m = 0.05;
   double lost_fit = 0.95;
 };
@@ -125,7 +128,8 @@ std::string datasetsDir() {
 }
 
 // The Willow Garage map (566 x 608 at 0.1 m, a 1.4 MB float table): the pose is the free cell,
-// on a fixed 2 m lattice, whose scan has the most rays ending on occupied (not unknown) cells. Empty name when the map is absent.
+// on a fixed 2 m lattice, whose scan has the most rays ending on occupied (not unknown) cells.
+// Empty name when the map is absent.
 Scene willowScene() {
   Scene s;
   std::string error;
@@ -347,7 +351,8 @@ int printTable(int updates, const std::vector<int>& models) {
           const int rays = run.pf.lastUpdate().rays_used;
           if (std::getenv("MCL_BENCH_DEBUG")) {
             const auto& u = run.pf.lastUpdate();
-            std::printf("fit %.3f lost %d random %d search %d\n", u.fit, u.lost, u.random_particles, u.search_particles);
+            std::printf("fit %.3f lost %d random %d search %d\n", u.fit, u.lost, u.random_particles,
+                        u.search_particles);
           }
           std::printf("%-7s %-18s %9d %6d %6d %10.4f %10.2f\n", s.name.c_str(), modelName(which),
                       particles, beams, rays, ms,
