@@ -8,6 +8,7 @@
 
 #include "mbot_core/common/random.h"
 #include "mbot_core/geometry/angles.h"
+#include "sincos.h"
 
 namespace mbot::slam {
 namespace {
@@ -347,8 +348,10 @@ void ParticleFilter::computeEstimate() {
     const double w = uniform ? 1.0 / k : p.weight / sw;
     x += w * p.pose.x;
     y += w * p.pose.y;
-    s += w * std::sin(p.pose.theta);
-    c += w * std::cos(p.pose.theta);
+    double st = 0.0, ct = 0.0;
+    detail::sinCos(p.pose.theta, &st, &ct);
+    s += w * st;
+    c += w * ct;
   }
   estimate_ = {x, y, std::atan2(s, c)};
 }
@@ -453,13 +456,19 @@ UpdateResult ParticleFilter::update(const geometry::Pose2D& odom, const common::
   const double inv_rays = 1.0 / static_cast<double>(scan_.size());
   double w_avg = 0.0;
   double max_lw = -std::numeric_limits<double>::infinity();
+  // After resampling every prior is 1 / N: its log is taken once, not per particle.
+  double last_prior = 0.0, last_log_prior = 0.0;
   for (size_t i = 0; i < n; ++i) {
     const double ll = log_likelihoods_[i];
     const double prior = particles_[i].weight;
     double lw = -std::numeric_limits<double>::infinity();
     if (std::isfinite(ll) && usableWeight(prior)) {
       w_avg += prior * std::exp(ll * inv_rays);
-      lw = std::log(prior) + ll;
+      if (prior != last_prior) {
+        last_prior = prior;
+        last_log_prior = std::log(prior);
+      }
+      lw = last_log_prior + ll;
     }
     log_likelihoods_[i] = lw;
     max_lw = std::max(max_lw, lw);
