@@ -45,7 +45,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(mbot_slam_pipeline_test mbot_slam_pipeline gtest_main)
   target_compile_options(mbot_slam_pipeline_test PRIVATE -Wall -Wextra -Werror)
   target_compile_definitions(mbot_slam_pipeline_test PRIVATE
-    MBOT_SLAM_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/../mbot_bringup/config/mbot_slam.yaml")
+    MBOT_SLAM_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/../mbot_bringup/config/mbot_slam.yaml"
+    MBOT_SLAM_BUILDING_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/../mbot_bringup/config/mbot_slam_building.yaml")
   find_package(rostest REQUIRED)
   # The rosbag tools (no roscore needed).
   add_rostest(test/carmen_to_bag.test)

@@ -17,6 +17,7 @@
   <arg name="initial_std_xy_m" default="0.0"/>
   <arg name="initial_std_theta_rad" default="0.0"/>
   <arg name="backend" default="none" doc="none | graph: loop closure behind the particle filter (/slam/graph in rviz)"/>
+  <arg name="overlay" default="" doc="a second mbot_slam config on top (e.g. mbot_bringup's mbot_slam_building.yaml for a building)"/>
 
   <param name="use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(find mbot_description)/urdf/mbot_classic.urdf"/>
@@ -30,6 +31,7 @@
     <arg name="initial_std_xy_m" value="$(arg initial_std_xy_m)"/>
     <arg name="initial_std_theta_rad" value="$(arg initial_std_theta_rad)"/>
     <arg name="backend" value="$(arg backend)"/>
+    <arg name="overlay" value="$(arg overlay)"/>
   </include>
 
   <node pkg="rosbag" type="play" name="player" output="screen"

@@ -7,6 +7,7 @@
   <arg name="y" default="0.0"/>
   <arg name="yaw" default="0.0"/>
   <arg name="config" default="$(find mbot_bringup)/config/mbot_slam.yaml"/>
+  <arg name="overlay" default="" doc="a second config loaded on top, e.g. $(find mbot_bringup)/config/mbot_slam_building.yaml (with backend:=graph) for a building's log"/>
   <arg name="initial_std_xy_m" default="0.0" doc="first particle cloud's spread (m)"/>
   <arg name="initial_std_theta_rad" default="0.0"/>
   <arg name="backend" default="none" doc="none | graph: the pose-graph back end (loop closure; slam and mapping modes)"/>
@@ -14,6 +15,7 @@
   <!-- respawn: a restarted node resumes its map and pose (state_dir in the config). -->
   <node pkg="mbot_slam" type="mbot_slam" name="mbot_slam" output="screen" respawn="true">
     <rosparam command="load" file="$(arg config)"/>
+    <rosparam if="$(eval overlay != '')" command="load" file="$(arg overlay)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="initial_x_m" value="$(arg x)"/>

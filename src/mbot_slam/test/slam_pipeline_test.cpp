@@ -326,7 +326,27 @@ TEST(SlamParams, FlatYamlFileAndTheShippedConfig) {
   mbot_slam::SlamNodeOptions o;
   ASSERT_TRUE(mbot_slam::setParamsFromText(values, false, &o, &error)) << error;
   EXPECT_EQ(o.finalize(), "");
-  EXPECT_EQ(values.size(), mbot_slam::paramsAsText(o).size());  // every key is in the file
+  // Every key is in the file, except the back end's graph/ options: the file names only those
+  // that differ from PoseGraphBackendOptions' defaults (its header documents the rest).
+  size_t non_graph_keys = 0, graph_keys_in_file = 0;
+  for (const auto& kv : mbot_slam::paramsAsText(o)) {
+    const bool graph_option = kv.first.rfind("graph/", 0) == 0 && kv.first != "graph/queue_size";
+    if (!graph_option) {
+      ++non_graph_keys;
+      EXPECT_EQ(values.count(kv.first), 1u) << kv.first << " is not in the shipped config";
+    } else if (values.count(kv.first)) {
+      ++graph_keys_in_file;
+    }
+  }
+  EXPECT_EQ(values.size(), non_graph_keys + graph_keys_in_file);
+  EXPECT_GT(non_graph_keys, 50u);
+
+  // The building overlay, loaded after it, is known and validates too.
+  ASSERT_TRUE(mbot_slam::readFlatYaml(MBOT_SLAM_BUILDING_CONFIG, &values, &error)) << error;
+  mbot_slam::SlamNodeOptions building;
+  ASSERT_TRUE(mbot_slam::setParamsFromText(values, false, &building, &error)) << error;
+  EXPECT_EQ(building.finalize(), "");
+  EXPECT_EQ(building.backend, "graph");
 }
 
 }  // namespace
