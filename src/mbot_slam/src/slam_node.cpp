@@ -36,10 +36,10 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "mbot_core/common/map_io.h"
 #include "mbot_core/geometry/angles.h"
 #include "mbot_core/geometry/pose2d.h"
 #include "mbot_core/geometry/pose_input.h"
-#include "mbot_core/common/map_io.h"
 #include "mbot_ros_common/param_reader.h"
 #include "mbot_slam/map_conversion.h"
 

@@ -26,11 +26,11 @@
 #include <utility>
 #include <vector>
 
-#include "mbot_core/geometry/pose2d.h"
-#include "mbot_core/common/log_odds_grid.h"
-#include "mbot_core/slam/mapper.h"
-#include "mbot_core/common/occupancy_map.h"
 #include "mbot_core/common/laser_rays.h"
+#include "mbot_core/common/log_odds_grid.h"
+#include "mbot_core/common/occupancy_map.h"
+#include "mbot_core/geometry/pose2d.h"
+#include "mbot_core/slam/mapper.h"
 #include "mbot_core/slam/pose_graph_backend.h"
 
 namespace mbot::slam {
