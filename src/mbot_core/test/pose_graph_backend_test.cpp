@@ -17,46 +17,6 @@ using geometry::between;
 using geometry::compose;
 using geometry::Pose2D;
 
-// Drives once around the central block of the synthetic hall (and 4 m on, past the start, so
-// the loop closes with overlap), 0.1 m per scan. The "front end" reports the true motion with
-// a heading bias per step and a small scale error: it drifts like a local SLAM without loop
-// closure does.
-struct LoopRun {
-  std::vector<Pose2D> truth;
-  std::vector<Pose2D> frontend;
-  std::vector<common::LaserRays> scans;
-};
-
-LoopRun driveLoop(double heading_bias_per_step, uint64_t seed) {
-  const sim::World world = test_worlds::loopHall();
-  std::mt19937_64 rng(seed);
-  LoopRun run;
-  const Pose2D corners[5] = {{3, 3, 0}, {17, 3, 0}, {17, 17, 0}, {3, 17, 0}, {3, 3, 0}};
-  std::vector<Pose2D> path;
-  for (int side = 0; side < 4; ++side) {
-    const Pose2D a = corners[side], b = corners[side + 1];
-    const double heading = std::atan2(b.y - a.y, b.x - a.x);
-    const int n = static_cast<int>(std::lround(std::hypot(b.x - a.x, b.y - a.y) / 0.1));
-    for (int i = 0; i < n; ++i) {
-      path.push_back({a.x + (b.x - a.x) * i / n, a.y + (b.y - a.y) * i / n, heading});
-    }
-  }
-  for (int i = 0; i < 40; ++i) path.push_back({3.0 + 0.1 * i, 3.0, 0.0});
-  Pose2D fe = path.front();
-  for (size_t i = 0; i < path.size(); ++i) {
-    if (i > 0) {
-      Pose2D d = between(path[i - 1], path[i]);
-      d.x *= 1.01;
-      d.theta += heading_bias_per_step;
-      fe = compose(fe, d);
-    }
-    run.truth.push_back(path[i]);
-    run.frontend.push_back(fe);
-    run.scans.push_back(test_worlds::castScan(world, path[i], 10.0, 0.01, rng));
-  }
-  return run;
-}
-
 double maxError(const std::vector<Pose2D>& a, const std::vector<Pose2D>& truth) {
   double worst = 0.0;
   for (size_t i = 0; i < a.size(); ++i) {
@@ -115,7 +75,7 @@ TEST(PoseGraphBackend, KeyframesFollowTheMotionThresholds) {
 }
 
 TEST(PoseGraphBackend, ClosingTheLoopCorrectsTheDriftAndTheMap) {
-  const LoopRun run = driveLoop(0.0005, 7);
+  const test_worlds::LoopRun run = test_worlds::driveLoop(0.0005, 7);
   // The loop closure alone: the local match would take most of this front end's heading bias
   // out before the loop closes.
   PoseGraphBackendOptions o;
@@ -166,7 +126,7 @@ TEST(PoseGraphBackend, ClosingTheLoopCorrectsTheDriftAndTheMap) {
 }
 
 TEST(PoseGraphBackend, WithoutLoopClosureAndLocalMatchTheTrajectoryIsTheFrontEnds) {
-  const LoopRun run = driveLoop(0.0005, 8);
+  const test_worlds::LoopRun run = test_worlds::driveLoop(0.0005, 8);
   PoseGraphBackendOptions o;
   o.loop_closure = false;
   o.local_match = false;
@@ -194,7 +154,7 @@ namespace {
 // come from matching each keyframe against the ones before it, so the jump stays out of the
 // corrected trajectory.
 TEST(PoseGraphBackend, LocalMatchKeepsAFrontEndJumpOutOfTheTrajectory) {
-  const LoopRun run = driveLoop(0.0, 9);
+  const test_worlds::LoopRun run = test_worlds::driveLoop(0.0, 9);
   const size_t n = 120;  // along the first corridor and round the first corner
   PoseGraphBackendOptions o;
   o.loop_closure = false;
@@ -253,7 +213,7 @@ TEST(PoseGraphBackend, ValidateNamesTheRefinementFields) {
 // 5 cm): the refined local matches take it out, the grid's alone cannot (they stay within a
 // few millimetres of a cell-sized lattice and so do not beat the front end).
 TEST(PoseGraphBackend, RefinedLocalMatchesRemoveASubCellDrift) {
-  const LoopRun run = driveLoop(0.0, 12);
+  const test_worlds::LoopRun run = test_worlds::driveLoop(0.0, 12);
   const size_t n = 140;
   std::vector<Pose2D> fe(n);
   fe[0] = run.truth[0];
@@ -294,7 +254,8 @@ TEST(PoseGraphBackend, RefinedLocalMatchesRemoveASubCellDrift) {
 // With loop_add_agreeing, a closure the estimate already agrees with is added to the graph
 // (counted as agreeing too); without, it is only counted.
 TEST(PoseGraphBackend, AgreeingClosuresAreAddedWhenAsked) {
-  const LoopRun run = driveLoop(0.0, 13);  // the truth as the front end: every closure agrees
+  const test_worlds::LoopRun run =
+      test_worlds::driveLoop(0.0, 13);  // the truth as the front end: every closure agrees
   for (bool add : {false, true}) {
     PoseGraphBackendOptions o;
     o.loop_add_agreeing = add;

@@ -16,35 +16,16 @@ using geometry::between;
 using geometry::compose;
 using geometry::Pose2D;
 
-// Once around the synthetic hall's block and 4 m past the start, 0.1 m per scan, with a
-// front end whose heading drifts (as in pose_graph_backend_test.cpp).
+// test_worlds::driveLoop (once around the synthetic hall's block with a drifting front end) as
+// the scans of a live graph, 0.1 s apart.
 std::vector<GraphScan> driveLoop(double heading_bias_per_step, uint64_t seed) {
-  const sim::World world = test_worlds::loopHall();
-  std::mt19937_64 rng(seed);
-  const Pose2D corners[5] = {{3, 3, 0}, {17, 3, 0}, {17, 17, 0}, {3, 17, 0}, {3, 3, 0}};
-  std::vector<Pose2D> path;
-  for (int side = 0; side < 4; ++side) {
-    const Pose2D a = corners[side], b = corners[side + 1];
-    const double heading = std::atan2(b.y - a.y, b.x - a.x);
-    const int n = static_cast<int>(std::lround(std::hypot(b.x - a.x, b.y - a.y) / 0.1));
-    for (int i = 0; i < n; ++i) {
-      path.push_back({a.x + (b.x - a.x) * i / n, a.y + (b.y - a.y) * i / n, heading});
-    }
-  }
-  for (int i = 0; i < 40; ++i) path.push_back({3.0 + 0.1 * i, 3.0, 0.0});
+  const test_worlds::LoopRun run = test_worlds::driveLoop(heading_bias_per_step, seed);
   std::vector<GraphScan> out;
-  Pose2D fe = path.front();
-  for (size_t i = 0; i < path.size(); ++i) {
-    if (i > 0) {
-      Pose2D d = between(path[i - 1], path[i]);
-      d.x *= 1.01;
-      d.theta += heading_bias_per_step;
-      fe = compose(fe, d);
-    }
+  for (size_t i = 0; i < run.scans.size(); ++i) {
     GraphScan s;
     s.stamp_s = 0.1 * i;
-    s.frontend_pose = fe;
-    s.rays = test_worlds::castScan(world, path[i], 10.0, 0.01, rng);
+    s.frontend_pose = run.frontend[i];
+    s.rays = run.scans[i];
     out.push_back(std::move(s));
   }
   return out;

@@ -94,4 +94,44 @@ inline std::vector<slam::Point2> hitPoints(const common::LaserRays& rays,
   return out;
 }
 
+// Drives once around the central block of the synthetic hall (and 4 m on, past the start, so
+// the loop closes with overlap), 0.1 m per scan. The "front end" reports the true motion with
+// a heading bias per step and a small scale error: it drifts like a local SLAM without loop
+// closure does.
+struct LoopRun {
+  std::vector<geometry::Pose2D> truth;
+  std::vector<geometry::Pose2D> frontend;
+  std::vector<common::LaserRays> scans;
+};
+
+inline LoopRun driveLoop(double heading_bias_per_step, uint64_t seed) {
+  const sim::World world = loopHall();
+  std::mt19937_64 rng(seed);
+  LoopRun run;
+  const geometry::Pose2D corners[5] = {{3, 3, 0}, {17, 3, 0}, {17, 17, 0}, {3, 17, 0}, {3, 3, 0}};
+  std::vector<geometry::Pose2D> path;
+  for (int side = 0; side < 4; ++side) {
+    const geometry::Pose2D a = corners[side], b = corners[side + 1];
+    const double heading = std::atan2(b.y - a.y, b.x - a.x);
+    const int n = static_cast<int>(std::lround(std::hypot(b.x - a.x, b.y - a.y) / 0.1));
+    for (int i = 0; i < n; ++i) {
+      path.push_back({a.x + (b.x - a.x) * i / n, a.y + (b.y - a.y) * i / n, heading});
+    }
+  }
+  for (int i = 0; i < 40; ++i) path.push_back({3.0 + 0.1 * i, 3.0, 0.0});
+  geometry::Pose2D fe = path.front();
+  for (size_t i = 0; i < path.size(); ++i) {
+    if (i > 0) {
+      geometry::Pose2D d = geometry::between(path[i - 1], path[i]);
+      d.x *= 1.01;
+      d.theta += heading_bias_per_step;
+      fe = geometry::compose(fe, d);
+    }
+    run.truth.push_back(path[i]);
+    run.frontend.push_back(fe);
+    run.scans.push_back(castScan(world, path[i], 10.0, 0.01, rng));
+  }
+  return run;
+}
+
 }  // namespace mbot::test_worlds

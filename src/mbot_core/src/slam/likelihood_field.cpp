@@ -98,6 +98,40 @@ __attribute__((target("avx2"))) double avx2Bilinear(const float* pairs, const fl
 }
 #endif
 
+#if defined(__SSE2__)
+// The pose's grid offset and rotation and the clamp limits, broadcast for the SSE2 bilinear
+// loops (as NeonFrame for NEON).
+struct SseFrame {
+  __m128 px, py, c, s, zero, umax, vmax, stride;
+  SseFrame(float px_, float py_, float c_, float s_, float umax_, float vmax_, int stride_)
+      : px(_mm_set1_ps(px_)),
+        py(_mm_set1_ps(py_)),
+        c(_mm_set1_ps(c_)),
+        s(_mm_set1_ps(s_)),
+        zero(_mm_setzero_ps()),
+        umax(_mm_set1_ps(umax_)),
+        vmax(_mm_set1_ps(vmax_)),
+        stride(_mm_set1_ps(static_cast<float>(stride_))) {}
+};
+
+// For the end points ex[0..3], ey[0..3] under the frame, clamped to [0, umax] x [0, vmax]: the
+// fractions (du, dv) within their cells and the cells' row-major indices (row * stride + col).
+inline void sseBilinearCells(const SseFrame& f, const float* ex, const float* ey, __m128* du,
+                             __m128* dv, __m128i* cell) {
+  const __m128 x = _mm_loadu_ps(ex);
+  const __m128 y = _mm_loadu_ps(ey);
+  __m128 u = _mm_add_ps(f.px, _mm_sub_ps(_mm_mul_ps(f.c, x), _mm_mul_ps(f.s, y)));
+  __m128 v = _mm_add_ps(f.py, _mm_add_ps(_mm_mul_ps(f.s, x), _mm_mul_ps(f.c, y)));
+  u = _mm_min_ps(_mm_max_ps(u, f.zero), f.umax);
+  v = _mm_min_ps(_mm_max_ps(v, f.zero), f.vmax);
+  const __m128 fu = _mm_cvtepi32_ps(_mm_cvttps_epi32(u));
+  const __m128 fv = _mm_cvtepi32_ps(_mm_cvttps_epi32(v));
+  *du = _mm_sub_ps(u, fu);
+  *dv = _mm_sub_ps(v, fv);
+  *cell = _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(fv, f.stride), fu));
+}
+#endif
+
 #if defined(MBOT_LIKELIHOOD_NEON)
 // The pose's grid offset and rotation and the clamp limits, broadcast for both NEON loops.
 struct NeonFrame {
@@ -349,26 +383,14 @@ double LikelihoodField::interpolatedSum(const float* ex, const float* ey, size_t
       total += avx2Bilinear(pairs, ex, ey, n, px - half, py - half, c, s, umax, vmax, stride, &i);
     }
 #endif
-    const __m128 vpx = _mm_set1_ps(px - half), vpy = _mm_set1_ps(py - half);
-    const __m128 vc = _mm_set1_ps(c), vs = _mm_set1_ps(s);
-    const __m128 zero = _mm_setzero_ps();
-    const __m128 vumax = _mm_set1_ps(umax), vvmax = _mm_set1_ps(vmax);
-    const __m128 vstride = _mm_set1_ps(static_cast<float>(stride));
+    const SseFrame frame(px - half, py - half, c, s, umax, vmax, stride);
     __m128 acc = _mm_setzero_ps();
     alignas(16) int32_t idx[4];
     for (; i + 4 <= n; i += 4) {
-      const __m128 x = _mm_loadu_ps(ex + i);
-      const __m128 y = _mm_loadu_ps(ey + i);
-      __m128 u = _mm_add_ps(vpx, _mm_sub_ps(_mm_mul_ps(vc, x), _mm_mul_ps(vs, y)));
-      __m128 v = _mm_add_ps(vpy, _mm_add_ps(_mm_mul_ps(vs, x), _mm_mul_ps(vc, y)));
-      u = _mm_min_ps(_mm_max_ps(u, zero), vumax);
-      v = _mm_min_ps(_mm_max_ps(v, zero), vvmax);
-      const __m128 fu = _mm_cvtepi32_ps(_mm_cvttps_epi32(u));
-      const __m128 fv = _mm_cvtepi32_ps(_mm_cvttps_epi32(v));
-      const __m128 du = _mm_sub_ps(u, fu);
-      const __m128 dv = _mm_sub_ps(v, fv);
-      _mm_store_si128(reinterpret_cast<__m128i*>(idx),
-                      _mm_slli_epi32(_mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(fv, vstride), fu)), 1));
+      __m128 du, dv;
+      __m128i cell;
+      sseBilinearCells(frame, ex + i, ey + i, &du, &dv, &cell);
+      _mm_store_si128(reinterpret_cast<__m128i*>(idx), _mm_slli_epi32(cell, 1));
       // Each load is (t00, t01, t10, t11) of one ray; transposed, one vector per corner.
       __m128 t00 = _mm_loadu_ps(pairs + idx[0]);
       __m128 t01 = _mm_loadu_ps(pairs + idx[1]);
@@ -383,26 +405,14 @@ double LikelihoodField::interpolatedSum(const float* ex, const float* ey, size_t
     _mm_store_ps(lanes, acc);
     total += static_cast<double>(lanes[0]) + lanes[1] + lanes[2] + lanes[3];
   } else if (simd && table_.size() < (size_t{1} << 24)) {
-    const __m128 vpx = _mm_set1_ps(px - half), vpy = _mm_set1_ps(py - half);
-    const __m128 vc = _mm_set1_ps(c), vs = _mm_set1_ps(s);
-    const __m128 zero = _mm_setzero_ps();
-    const __m128 vumax = _mm_set1_ps(umax), vvmax = _mm_set1_ps(vmax);
-    const __m128 vstride = _mm_set1_ps(static_cast<float>(stride));
+    const SseFrame frame(px - half, py - half, c, s, umax, vmax, stride);
     __m128 acc = _mm_setzero_ps();
     alignas(16) int32_t idx[4];
     for (; i + 4 <= n; i += 4) {
-      const __m128 x = _mm_loadu_ps(ex + i);
-      const __m128 y = _mm_loadu_ps(ey + i);
-      __m128 u = _mm_add_ps(vpx, _mm_sub_ps(_mm_mul_ps(vc, x), _mm_mul_ps(vs, y)));
-      __m128 v = _mm_add_ps(vpy, _mm_add_ps(_mm_mul_ps(vs, x), _mm_mul_ps(vc, y)));
-      u = _mm_min_ps(_mm_max_ps(u, zero), vumax);
-      v = _mm_min_ps(_mm_max_ps(v, zero), vvmax);
-      const __m128 fu = _mm_cvtepi32_ps(_mm_cvttps_epi32(u));
-      const __m128 fv = _mm_cvtepi32_ps(_mm_cvttps_epi32(v));
-      const __m128 du = _mm_sub_ps(u, fu);
-      const __m128 dv = _mm_sub_ps(v, fv);
-      _mm_store_si128(reinterpret_cast<__m128i*>(idx),
-                      _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(fv, vstride), fu)));
+      __m128 du, dv;
+      __m128i cell;
+      sseBilinearCells(frame, ex + i, ey + i, &du, &dv, &cell);
+      _mm_store_si128(reinterpret_cast<__m128i*>(idx), cell);
       // Per ray two 64-bit loads, the cell pair of its row and of the row above, give
       // (t00, t10, t01, t11); a 4 x 4 transpose turns the four rays' into one vector per corner.
       __m128 t00 = quadAt(table + idx[0], stride);
