@@ -20,11 +20,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import slam_offline_test  # noqa: E402  (finds the runner)
 
-REPO = slam_offline_test.REPO
-DATASETS = os.environ.get('MBOT_DATASETS') or os.path.join(REPO, '..', 'shared', 'datasets')
+DATASETS = slam_offline_test.DATASETS
 LOG = os.path.join(DATASETS, 'carmen', 'mit-csail.clf')
 REFERENCE = os.path.join(DATASETS, 'carmen', 'csail-corrected.log.gz')
-BUILDING = os.path.join(REPO, 'src', 'mbot_bringup', 'config', 'mbot_slam_building.yaml')
 # The targets are ATE 0.10 m and relative 0.030 m. Measured with the defaults (README
 # "Pose-graph back end"): ATE 0.106 m, relative 0.0310 m with the front end's seed 1 (0.116 /
 # 0.0310 and 0.096 / 0.0322 m with seeds 2 / 3): the targets are not quite reached, so the bounds
@@ -41,13 +39,10 @@ class CsailGraphTest(unittest.TestCase):
         tmp = tempfile.mkdtemp(prefix='csail_graph_test_')
         try:
             bag = os.path.join(tmp, 'csail.bag')
-            conv = subprocess.run([sys.executable, os.path.join(HERE, '..', 'scripts', 'carmen_to_bag.py'),
-                                   LOG, bag], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                  universal_newlines=True)
-            self.assertEqual(conv.returncode, 0, conv.stdout)
+            slam_offline_test.carmen_bag(self, LOG, bag)
             out = os.path.join(tmp, 'out')
             proc = subprocess.run([slam_offline_test.RUNNER, bag, '--out', out, '--config', slam_offline_test.CONFIG,
-                                   '--config', BUILDING,
+                                   '--config', slam_offline_test.BUILDING,
                                    '--reference', REFERENCE, '--backend', 'graph', '--quiet'],
                                   stderr=subprocess.PIPE, universal_newlines=True)
             self.assertEqual(proc.returncode, 0, proc.stderr)

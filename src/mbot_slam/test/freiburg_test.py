@@ -22,10 +22,7 @@ sys.path.insert(0, os.path.join(HERE, '..', 'scripts'))
 import slam_offline_test  # noqa: E402  (finds the runner)
 import slam_tum  # noqa: E402
 
-REPO = slam_offline_test.REPO
-# A building: the overlay of csail_graph_test (max_range_m 15 is overridden below).
-BUILDING = os.path.join(REPO, 'src', 'mbot_bringup', 'config', 'mbot_slam_building.yaml')
-DATASETS = os.environ.get('MBOT_DATASETS') or os.path.join(REPO, '..', 'shared', 'datasets')
+DATASETS = slam_offline_test.DATASETS
 LOG = os.path.join(DATASETS, 'carmen', 'freiburg-079-corrected.log.gz')
 # The building spans about x -24..12 m, y -8..8 m; the SICK sees 50 m, mapped out to 10 m.
 FREIBURG = ['--set', 'grid_width_m=60', '--set', 'grid_height_m=40', '--set', 'grid_origin_x_m=-36',
@@ -39,13 +36,10 @@ class FreiburgTest(unittest.TestCase):
         tmp = tempfile.mkdtemp(prefix='freiburg_test_')
         try:
             bag = os.path.join(tmp, 'freiburg.bag')
-            conv = subprocess.run([sys.executable, os.path.join(HERE, '..', 'scripts', 'carmen_to_bag.py'),
-                                   LOG, bag, '--odom-noise', '1'], stdout=subprocess.PIPE,
-                                  stderr=subprocess.STDOUT, universal_newlines=True)
-            self.assertEqual(conv.returncode, 0, conv.stdout)
+            slam_offline_test.carmen_bag(self, LOG, bag, '--odom-noise', '1')
             out = os.path.join(tmp, 'out')
             proc = subprocess.run([slam_offline_test.RUNNER, bag, '--out', out, '--config',
-                                   slam_offline_test.CONFIG, '--config', BUILDING,
+                                   slam_offline_test.CONFIG, '--config', slam_offline_test.BUILDING,
                                    '--ground-truth-topic', '/ground_truth',
                                    '--quiet', '--backend', 'graph'] + FREIBURG,
                                   stderr=subprocess.PIPE,

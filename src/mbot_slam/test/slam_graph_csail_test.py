@@ -23,8 +23,10 @@ from rosgraph_msgs.msg import Log
 from visualization_msgs.msg import Marker, MarkerArray
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-REPO = os.path.abspath(os.path.join(HERE, '..', '..', '..'))
-DATASETS = os.environ.get('MBOT_DATASETS') or os.path.join(REPO, '..', 'shared', 'datasets')
+sys.path.insert(0, HERE)
+import slam_offline_test  # noqa: E402  (the shared CARMEN conversion)
+
+DATASETS = slam_offline_test.DATASETS
 LOG = os.path.join(DATASETS, 'carmen', 'mit-csail.clf')
 RATE = 8
 
@@ -63,10 +65,7 @@ class SlamGraphCsailTest(unittest.TestCase):
         tmp = tempfile.mkdtemp(prefix='slam_graph_csail_')
         try:
             bag = os.path.join(tmp, 'csail.bag')
-            conv = subprocess.run([sys.executable, os.path.join(HERE, '..', 'scripts', 'carmen_to_bag.py'),
-                                   LOG, bag], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                  universal_newlines=True)
-            self.assertEqual(conv.returncode, 0, conv.stdout)
+            slam_offline_test.carmen_bag(self, LOG, bag)
             start = time.time()
             play = subprocess.run(['rosbag', 'play', '--clock', '--delay=2', '--rate=%d' % RATE,
                                    '--quiet', bag], stdout=subprocess.PIPE,

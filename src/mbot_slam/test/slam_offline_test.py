@@ -23,6 +23,19 @@ REPO = os.path.abspath(os.path.join(HERE, '..', '..', '..'))
 BAGS = os.path.join(REPO, 'bags')
 CONFIG = os.path.join(REPO, 'src', 'mbot_bringup', 'config', 'mbot_slam.yaml')
 WORLDS = os.path.join(REPO, 'src', 'mbot_sim', 'worlds')
+# mbot_slam_building.yaml: the overlay for a building's log, loaded after CONFIG.
+BUILDING = os.path.join(REPO, 'src', 'mbot_bringup', 'config', 'mbot_slam_building.yaml')
+# The real logs (../shared/datasets beside the repository, or $MBOT_DATASETS).
+DATASETS = os.environ.get('MBOT_DATASETS') or os.path.join(REPO, '..', 'shared', 'datasets')
+
+
+def carmen_bag(test, log, bag, *args):
+    """Converts a CARMEN log to `bag` with carmen_to_bag.py (extra options `args`); fails `test`
+    with the converter's output when it fails."""
+    conv = subprocess.run([sys.executable, os.path.join(SCRIPTS, 'carmen_to_bag.py'), log, bag] +
+                          list(args), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          universal_newlines=True)
+    test.assertEqual(conv.returncode, 0, conv.stdout)
 
 
 def find_runner():

@@ -99,8 +99,8 @@ __attribute__((target("avx2"))) double avx2Bilinear(const float* pairs, const fl
 #endif
 
 #if defined(__SSE2__)
-// The pose's grid offset and rotation and the clamp limits, broadcast for the SSE2 bilinear
-// loops (as NeonFrame for NEON).
+// The pose's grid offset and rotation and the clamp limits, broadcast for the SSE2 loops (as
+// NeonFrame for NEON).
 struct SseFrame {
   __m128 px, py, c, s, zero, umax, vmax, stride;
   SseFrame(float px_, float py_, float c_, float s_, float umax_, float vmax_, int stride_)
@@ -115,9 +115,10 @@ struct SseFrame {
 };
 
 // For the end points ex[0..3], ey[0..3] under the frame, clamped to [0, umax] x [0, vmax]: the
-// fractions (du, dv) within their cells and the cells' row-major indices (row * stride + col).
-inline void sseBilinearCells(const SseFrame& f, const float* ex, const float* ey, __m128* du,
-                             __m128* dv, __m128i* cell) {
+// fractions (du, dv) within their cells and the cells' row-major indices (row * stride + col;
+// floor by truncation: u, v >= 0).
+inline void sseGridCells(const SseFrame& f, const float* ex, const float* ey, __m128* du,
+                         __m128* dv, __m128i* cell) {
   const __m128 x = _mm_loadu_ps(ex);
   const __m128 y = _mm_loadu_ps(ey);
   __m128 u = _mm_add_ps(f.px, _mm_sub_ps(_mm_mul_ps(f.c, x), _mm_mul_ps(f.s, y)));
@@ -292,24 +293,14 @@ double LikelihoodField::score(const PreparedScan& scan, const geometry::Pose2D& 
   // the table has fewer than 2^24 cells (SSE2 has no 32-bit integer multiply); larger tables
   // take the scalar loop.
   if (simd && table_.size() < (size_t{1} << 24)) {
-    const __m128 vpx = _mm_set1_ps(px), vpy = _mm_set1_ps(py);
-    const __m128 vc = _mm_set1_ps(c), vs = _mm_set1_ps(s);
-    const __m128 zero = _mm_setzero_ps();
-    const __m128 vumax = _mm_set1_ps(umax), vvmax = _mm_set1_ps(vmax);
-    const __m128 vstride = _mm_set1_ps(static_cast<float>(stride));
+    const SseFrame frame(px, py, c, s, umax, vmax, stride);
     __m128 acc = _mm_setzero_ps();
     alignas(16) int32_t idx[4];
     for (; i + 4 <= n; i += 4) {
-      const __m128 x = _mm_loadu_ps(ex + i);
-      const __m128 y = _mm_loadu_ps(ey + i);
-      __m128 u = _mm_add_ps(vpx, _mm_sub_ps(_mm_mul_ps(vc, x), _mm_mul_ps(vs, y)));
-      __m128 v = _mm_add_ps(vpy, _mm_add_ps(_mm_mul_ps(vs, x), _mm_mul_ps(vc, y)));
-      u = _mm_min_ps(_mm_max_ps(u, zero), vumax);
-      v = _mm_min_ps(_mm_max_ps(v, zero), vvmax);
-      const __m128 fu = _mm_cvtepi32_ps(_mm_cvttps_epi32(u));  // floor: u, v >= 0
-      const __m128 fv = _mm_cvtepi32_ps(_mm_cvttps_epi32(v));
-      _mm_store_si128(reinterpret_cast<__m128i*>(idx),
-                      _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(fv, vstride), fu)));
+      __m128 du, dv;  // unused here: the nearest cell only
+      __m128i cell;
+      sseGridCells(frame, ex + i, ey + i, &du, &dv, &cell);
+      _mm_store_si128(reinterpret_cast<__m128i*>(idx), cell);
       acc =
           _mm_add_ps(acc, _mm_setr_ps(table[idx[0]], table[idx[1]], table[idx[2]], table[idx[3]]));
     }
@@ -389,7 +380,7 @@ double LikelihoodField::interpolatedSum(const float* ex, const float* ey, size_t
     for (; i + 4 <= n; i += 4) {
       __m128 du, dv;
       __m128i cell;
-      sseBilinearCells(frame, ex + i, ey + i, &du, &dv, &cell);
+      sseGridCells(frame, ex + i, ey + i, &du, &dv, &cell);
       _mm_store_si128(reinterpret_cast<__m128i*>(idx), _mm_slli_epi32(cell, 1));
       // Each load is (t00, t01, t10, t11) of one ray; transposed, one vector per corner.
       __m128 t00 = _mm_loadu_ps(pairs + idx[0]);
@@ -411,7 +402,7 @@ double LikelihoodField::interpolatedSum(const float* ex, const float* ey, size_t
     for (; i + 4 <= n; i += 4) {
       __m128 du, dv;
       __m128i cell;
-      sseBilinearCells(frame, ex + i, ey + i, &du, &dv, &cell);
+      sseGridCells(frame, ex + i, ey + i, &du, &dv, &cell);
       _mm_store_si128(reinterpret_cast<__m128i*>(idx), cell);
       // Per ray two 64-bit loads, the cell pair of its row and of the row above, give
       // (t00, t10, t01, t11); a 4 x 4 transpose turns the four rays' into one vector per corner.
