@@ -116,8 +116,14 @@ global_search_candidates: 5000  # 0 = no search
 global_search_beams: 40
 global_search_hypotheses: 10
 global_search_particles: 100
-# Sensor model: simplified (seed Algorithm 2, log odds) | gaussian (likelihood field).
+# Sensor model: simplified (seed Algorithm 2, log odds) | gaussian (likelihood field); each mode
+# gets the more accurate one, measured (src/mbot_slam/README.md, "MCL speed" and "Sensor models"):
+# building the map (slam, mapping), simplified: bags/*.bag RMSE maze 0.0039 / square 0.0145 /
+# fast 0.0017 m against gaussian's 0.0049 / 0.0102 / 0.0031 (two of three);
+# localization on a known map, gaussian: bags square 0.0091 / fast 0.0166 / maze 0.0144 m against
+# 0.0232 / 0.0288 / 0.0212, and the Willow map 0.0268 against 0.0328 m (all of them).
 sensor_model: simplified
+localization_sensor_model: gaussian
 zeta: 0.5                   # simplified: weight of a diagonal neighbour's log odds
 temperature: 8.0            # simplified: log odds per nat of log-likelihood
 sigma_hit_m: 0.1            # gaussian

@@ -179,9 +179,9 @@ bool SlamNode::start(std::string* error) {
   }
   publishMap(true);
   ROS_INFO("mbot_slam: mode %s, sensor model %s, %d particles, frames %s -> %s -> %s, back end %s",
-           options_.mode.c_str(), options_.sensor_model.c_str(), options_.slam.filter.num_particles,
-           options_.map_frame.c_str(), options_.odom_frame.c_str(), options_.base_frame.c_str(),
-           graph_ ? "graph" : "none");
+           options_.mode.c_str(), options_.activeSensorModel().c_str(),
+           options_.slam.filter.num_particles, options_.map_frame.c_str(),
+           options_.odom_frame.c_str(), options_.base_frame.c_str(), graph_ ? "graph" : "none");
   return true;
 }
 
@@ -653,7 +653,7 @@ void SlamNode::onReconfigure(SlamConfig& config, uint32_t) {
   }
   options_ = next;
   ROS_INFO_THROTTLE(1.0, "mbot_slam: reconfigured (%s, %d particles, k1 %.4g, k2 %.4g)",
-                    options_.sensor_model.c_str(), options_.slam.filter.num_particles,
+                    options_.activeSensorModel().c_str(), options_.slam.filter.num_particles,
                     options_.slam.filter.action.k1, options_.slam.filter.action.k2);
 }
 

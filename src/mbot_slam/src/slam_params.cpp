@@ -124,13 +124,24 @@ class TextWriter {
 
 }  // namespace
 
+const std::string& SlamNodeOptions::activeSensorModel() const {
+  return slam.mode == mbot::slam::SlamMode::kLocalization ? localization_sensor_model
+                                                          : sensor_model;
+}
+
 std::string SlamNodeOptions::finalize() {
   if (!mbot::slam::parseSlamMode(mode, &slam.mode)) {
     return "parameter 'mode' = '" + mode + "' must be slam, localization or mapping";
   }
-  if (!mbot::slam::parseSensorModelType(sensor_model, &slam.sensor_model)) {
+  mbot::slam::SensorModelType model;
+  if (!mbot::slam::parseSensorModelType(sensor_model, &model)) {
     return "parameter 'sensor_model' = '" + sensor_model + "' must be simplified or gaussian";
   }
+  if (!mbot::slam::parseSensorModelType(localization_sensor_model, &model)) {
+    return "parameter 'localization_sensor_model' = '" + localization_sensor_model +
+           "' must be simplified or gaussian";
+  }
+  mbot::slam::parseSensorModelType(activeSensorModel(), &slam.sensor_model);
   if (slam.mode == mbot::slam::SlamMode::kLocalization && map_file.empty()) {
     return "parameter 'map_file' must name a map_server YAML in localization mode";
   }

@@ -49,6 +49,7 @@ bool SlamPipeline::setTunableOptions(const SlamNodeOptions& options, std::string
   if (!slam_.setTunableOptions(options.slam, error)) return false;
   options_.slam = slam_.options();
   options_.sensor_model = options.sensor_model;
+  options_.localization_sensor_model = options.localization_sensor_model;
   return true;
 }
 

@@ -297,6 +297,31 @@ TEST(SlamParams, TextValuesAreCheckedAndNamed) {
   bad = mbot_slam::SlamNodeOptions();
   bad.mode = "localization";
   EXPECT_NE(bad.finalize().find("'map_file'"), std::string::npos);
+  bad = mbot_slam::SlamNodeOptions();
+  bad.localization_sensor_model = "gauss";
+  EXPECT_NE(bad.finalize().find("'localization_sensor_model'"), std::string::npos);
+}
+
+TEST(SlamParams, EachModeUsesItsSensorModel) {
+  mbot_slam::SlamNodeOptions o;  // defaults: simplified to build maps, gaussian to localize
+  o.map_file = "map.yaml";
+  for (const char* mode : {"slam", "mapping"}) {
+    o.mode = mode;
+    ASSERT_EQ(o.finalize(), "");
+    EXPECT_EQ(o.activeSensorModel(), "simplified") << mode;
+    EXPECT_EQ(o.slam.sensor_model, mbot::slam::SensorModelType::kSimplified) << mode;
+  }
+  o.mode = "localization";
+  ASSERT_EQ(o.finalize(), "");
+  EXPECT_EQ(o.activeSensorModel(), "gaussian");
+  EXPECT_EQ(o.slam.sensor_model, mbot::slam::SensorModelType::kGaussian);
+  o.localization_sensor_model = "simplified";
+  o.sensor_model = "gaussian";
+  ASSERT_EQ(o.finalize(), "");
+  EXPECT_EQ(o.slam.sensor_model, mbot::slam::SensorModelType::kSimplified);
+  o.mode = "slam";
+  ASSERT_EQ(o.finalize(), "");
+  EXPECT_EQ(o.slam.sensor_model, mbot::slam::SensorModelType::kGaussian);
 }
 
 TEST(SlamParams, FlatYamlFileAndTheShippedConfig) {

@@ -21,9 +21,13 @@ struct SlamNodeOptions {
     scan.no_return_clear_m = 0.0;  // mbot_slam.yaml explains the choice
     slam.max_map_size_m = 200.0;   // the map grows (mbot_slam.yaml)
   }
-  std::string mode = "slam";                // slam | localization | mapping
-  std::string sensor_model = "simplified";  // simplified | gaussian
-  std::string map_file;                     // localization: map_server YAML
+  std::string mode = "slam";  // slam | localization | mapping
+  // simplified | gaussian: the model of the slam and mapping modes, and (localization_
+  // sensor_model) of localization on a known map; each the more accurate in its mode, measured
+  // (mbot_slam.yaml, README "MCL speed").
+  std::string sensor_model = "simplified";
+  std::string localization_sensor_model = "gaussian";
+  std::string map_file;  // localization: map_server YAML
   std::string map_frame = "map";
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
@@ -68,9 +72,11 @@ struct SlamNodeOptions {
   mbot::slam::PoseGraphBackendOptions graph;
   int graph_queue_size = 200;
 
-  // Converts the names (mode, sensor_model) and the grid size into `slam`; empty when valid,
-  // else a message naming the key.
+  // Converts the names (mode, sensor_model / localization_sensor_model) and the grid size into
+  // `slam`; empty when valid, else a message naming the key.
   std::string finalize();
+  // The model the mode uses: localization_sensor_model in localization, else sensor_model.
+  const std::string& activeSensorModel() const;
 };
 
 // Kinds of values a key holds.
@@ -205,6 +211,7 @@ void visitParams(SlamNodeOptions* o, Visitor& v) {
   v.integer("global_search_hypotheses", &s.filter.global_search_hypotheses, 1, 10000, false);
   v.integer("global_search_particles", &s.filter.global_search_particles, 0, 1000000, false);
   v.text("sensor_model", &o->sensor_model, true);
+  v.text("localization_sensor_model", &o->localization_sensor_model, true);
   v.real("zeta", &s.simplified.zeta, 0.0, 1.0, true);
   v.real("temperature", &s.simplified.temperature, 0.001, 1e6, true);
   v.real("sigma_hit_m", &s.gaussian.sigma_hit_m, 0.001, 10.0, true);
