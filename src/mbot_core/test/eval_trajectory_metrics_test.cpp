@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include "mbot_core/eval/trajectory_io.h"
@@ -12,6 +13,39 @@ namespace mbot::eval {
 namespace {
 
 using geometry::Pose2D;
+
+TEST(EvalThreeCorneredHat, RecoversEachMeasurementsOwnNoise) {
+  // Three independent noisy measurements of the same motions: 1, 2 and 4 cm per axis.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::uniform_real_distribution<double> move(-1.0, 1.0);
+  const double sigma[3] = {0.01, 0.02, 0.04};
+  std::vector<Pose2D> m[3];
+  for (int i = 0; i < 20000; ++i) {
+    const Pose2D truth{move(rng), move(rng), 0.5 * move(rng)};
+    for (int k = 0; k < 3; ++k) {
+      m[k].push_back(geometry::compose(truth, {sigma[k] * unit(rng), sigma[k] * unit(rng), 0.0}));
+    }
+  }
+  const ThreeCorneredHat h = threeCorneredHat(m[0], m[1], m[2]);
+  EXPECT_EQ(h.pairs, 20000);
+  // Variance of a 2D error with std s per axis: 2 s^2.
+  EXPECT_NEAR(h.var_a_m2, 2 * 0.01 * 0.01, 0.3 * 2 * 0.01 * 0.01);
+  EXPECT_NEAR(h.var_b_m2, 2 * 0.02 * 0.02, 0.1 * 2 * 0.02 * 0.02);
+  EXPECT_NEAR(h.var_c_m2, 2 * 0.04 * 0.04, 0.05 * 2 * 0.04 * 0.04);
+  EXPECT_GT(h.mean_bc_m, h.mean_ac_m);
+  EXPECT_GT(h.mean_ac_m, h.mean_ab_m);
+
+  // Identical a and b: all the difference to c is c's.
+  const ThreeCorneredHat same = threeCorneredHat(m[0], m[0], m[2]);
+  EXPECT_NEAR(same.var_a_m2, 0.0, 1e-12);
+  EXPECT_NEAR(same.mean_ab_m, 0.0, 1e-12);
+  // Non-finite triples are skipped; unequal lengths use the common prefix.
+  std::vector<Pose2D> short_a(m[0].begin(), m[0].begin() + 10);
+  short_a[3].x = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(threeCorneredHat(short_a, m[1], m[2]).pairs, 9);
+  EXPECT_EQ(threeCorneredHat({}, m[1], m[2]).pairs, 0);
+}
 
 TEST(EvalAlign, RecoversARigidMotion) {
   const std::vector<Pose2D> est = {{0, 0, 0}, {1, 0, 0.1}, {1, 2, 0.2}, {-1, 3, 0.3}};

@@ -2,7 +2,8 @@
 //
 //   slam_offline BAG [BAG...] --out DIR [--config YAML]... [--set key=value]... [--mode M]
 //                [--map-file YAML] [--scan-topic T] [--ground-truth-topic T] [--no-anchor]
-//                [--reference FILE [--relations FILE] [--reference-max-dt S]] [--quiet]
+//                [--reference FILE [--relations FILE] [--reference-max-dt S]
+//                 [--reference-check]] [--quiet]
 //                [--backend none|graph] [--graph-set key=value]...
 //
 // Reads /tf, /tf_static, the scan topic and the ground truth (nav_msgs/Odometry) in bag time
@@ -33,6 +34,16 @@
 // every no-return equal) with the bag's scans, in order, because corrected logs often print
 // degenerate timestamps. Estimate and reference poses pair up by nearest time within
 // --reference-max-dt (0.02 s); relation times find their estimate poses the same way.
+//
+// --reference-check (with --reference) asks how good the reference itself is: for each relation
+// (t1, t2) it matches the scan at t2 against the scan at t1 directly (the branch-and-bound
+// matcher over a window that holds both the SLAM motion and the reference's, then the
+// point-to-line refinement: mbot_core slam/scan_matcher.h), keeps the well-fitting matches
+// (refined inliers >= 85 %, RMS <= 3 cm) and compares the three measurements of each such motion
+// (reference, SLAM, scan-to-scan) by the three-cornered hat (mbot_core eval): each one's own
+// translational error (rms, m) and the mean differences, in metrics.json "reference_check" and
+// in the printed table. A reference made by another SLAM (a GMapping-corrected log) has errors
+// of its own; they set a floor under the relative error no estimate can go below.
 //
 // --backend graph adds the pose-graph back end with loop closure (mbot_core
 // slam/pose_graph_backend.h) behind the particle-filter front end: every processed scan's
@@ -74,12 +85,14 @@
 #include <string>
 #include <vector>
 
+#include "mbot_core/common/laser_rays.h"
 #include "mbot_core/common/map_io.h"
 #include "mbot_core/eval/trajectory_io.h"
 #include "mbot_core/eval/trajectory_metrics.h"
 #include "mbot_core/geometry/angles.h"
 #include "mbot_core/geometry/pose2d.h"
 #include "mbot_core/slam/pose_graph_backend.h"
+#include "mbot_core/slam/scan_matcher.h"
 #include "mbot_slam/slam_params.h"
 #include "mbot_slam/slam_pipeline.h"
 
@@ -99,6 +112,7 @@ struct Args {
   std::string reference;
   std::string relations;
   double reference_max_dt_s = 0.02;
+  bool reference_check = false;
   std::string backend;  // empty: the config's `backend` (default none)
   std::map<std::string, std::string> graph_sets;
 };
@@ -107,7 +121,8 @@ const char* kUsage =
     "usage: slam_offline BAG [BAG...] --out DIR [--config YAML]... [--set key=value]...\n"
     "                    [--mode slam|localization|mapping] [--map-file YAML]\n"
     "                    [--scan-topic T] [--ground-truth-topic T] [--no-anchor] [--quiet]\n"
-    "                    [--reference TUM|CARMEN_LOG [--relations FILE] [--reference-max-dt S]]\n"
+    "                    [--reference TUM|CARMEN_LOG [--relations FILE] [--reference-max-dt S]\n"
+    "                     [--reference-check]]\n"
     "                    [--backend none|graph] [--graph-set key=value]...\n";
 
 bool parseArgs(int argc, char** argv, Args* a, std::string* error) {
@@ -160,6 +175,8 @@ bool parseArgs(int argc, char** argv, Args* a, std::string* error) {
         *error = "--reference-max-dt wants a positive number of seconds, got '" + v + "'";
         return false;
       }
+    } else if (arg == "--reference-check") {
+      a->reference_check = true;
     } else if (arg == "--no-anchor") {
       a->anchor = false;
     } else if (arg == "--quiet") {
@@ -340,6 +357,7 @@ struct Score {
   int paired = 0;
   mbot::eval::AteResult ate;
   mbot::eval::RelativeErrorResult rel;
+  std::vector<mbot::eval::Relation> relations;  // those scored
 };
 
 Score score(const mbot::eval::Trajectory& estimate, const mbot::eval::Trajectory& reference,
@@ -360,8 +378,92 @@ Score score(const mbot::eval::Trajectory& estimate, const mbot::eval::Trajectory
   const std::vector<mbot::eval::Relation> consecutive =
       relations ? std::vector<mbot::eval::Relation>()
                 : mbot::eval::consecutiveRelations(paired_ref);
-  s.rel = mbot::eval::relativePoseError(estimate, relations ? *relations : consecutive, max_dt_s);
+  s.relations = relations ? *relations : consecutive;
+  s.rel = mbot::eval::relativePoseError(estimate, s.relations, max_dt_s);
   return s;
+}
+
+// A processed scan's hit points (body frame, de-skewed), for --reference-check.
+struct ScanPoints {
+  double stamp_s = 0.0;
+  std::vector<mbot::slam::Point2> points;
+};
+
+struct ReferenceCheck {
+  int relations = 0;  // with a scan at both ends
+  int matched = 0;    // of them, scan-to-scan matches that fit well (the hat's pairs)
+  mbot::eval::ThreeCorneredHat hat;  // a = reference, b = SLAM, c = scan-to-scan
+};
+
+// --reference-check (see the header).
+ReferenceCheck checkReference(const mbot::eval::Trajectory& estimate,
+                              const std::vector<mbot::eval::Relation>& relations,
+                              const std::vector<ScanPoints>& scans, double max_dt_s) {
+  ReferenceCheck out;
+  auto nearest_scan = [&](double t) -> long {
+    const auto it = std::lower_bound(scans.begin(), scans.end(), t,
+                                     [](const ScanPoints& s, double v) { return s.stamp_s < v; });
+    long best = -1;
+    double best_dt = max_dt_s;
+    for (auto c : {it, it == scans.begin() ? scans.end() : it - 1}) {
+      if (c == scans.end()) continue;
+      if (std::abs(c->stamp_s - t) <= best_dt) {
+        best_dt = std::abs(c->stamp_s - t);
+        best = static_cast<long>(c - scans.begin());
+      }
+    }
+    return best;
+  };
+  mbot::slam::ScanMatcher matcher{mbot::slam::ScanMatcherOptions{}};
+  std::vector<Pose2D> ref, slam, direct;
+  for (const mbot::eval::Relation& rel : relations) {
+    const long a = mbot::eval::nearestSample(estimate, rel.t1, max_dt_s);
+    const long b = mbot::eval::nearestSample(estimate, rel.t2, max_dt_s);
+    const long sa = nearest_scan(rel.t1), sb = nearest_scan(rel.t2);
+    if (a < 0 || b < 0 || sa < 0 || sb < 0 || scans[sa].points.size() < 20 ||
+        scans[sb].points.size() < 20) {
+      continue;
+    }
+    ++out.relations;
+    const Pose2D est = mbot::geometry::between(estimate[a].pose, estimate[b].pose);
+    // A local fit from each of the two motions, the better kept: a search over a window would
+    // slide along a corridor to a door that looks like the one before (a corridor aliases),
+    // which neither the reference nor the SLAM does.
+    matcher.setReference(scans[sa].points);
+    mbot::slam::RefineResult fit;
+    for (const Pose2D& start : {est, rel.delta}) {
+      const mbot::slam::RefineResult f =
+          matcher.refine(scans[sb].points, start, mbot::slam::RefineOptions{});
+      if (f.valid && (!fit.valid || f.inlier_fraction > fit.inlier_fraction + 1e-9 ||
+                      (std::abs(f.inlier_fraction - fit.inlier_fraction) <= 1e-9 &&
+                       f.rms_m < fit.rms_m))) {
+        fit = f;
+      }
+    }
+    if (!fit.valid || fit.inlier_fraction < 0.85 || fit.rms_m > 0.03) continue;
+    ref.push_back(rel.delta);
+    slam.push_back(est);
+    direct.push_back(fit.pose);
+  }
+  out.matched = static_cast<int>(ref.size());
+  out.hat = mbot::eval::threeCorneredHat(ref, slam, direct);
+  return out;
+}
+
+std::string referenceCheckJson(const ReferenceCheck& c) {
+  auto rms = [](double var) { return var >= 0.0 ? jsonNumber(std::sqrt(var)) : "null"; };
+  std::ostringstream o;
+  o << "{\"relations\": " << c.relations << ", \"matched\": " << c.matched
+    << ", \"mean_reference_slam_m\": " << jsonNumber(c.hat.mean_ab_m)
+    << ", \"mean_reference_scan_m\": " << jsonNumber(c.hat.mean_ac_m)
+    << ", \"mean_slam_scan_m\": " << jsonNumber(c.hat.mean_bc_m)
+    << ", \"var_reference_m2\": " << jsonNumber(c.hat.var_a_m2)
+    << ", \"var_slam_m2\": " << jsonNumber(c.hat.var_b_m2)
+    << ", \"var_scan_m2\": " << jsonNumber(c.hat.var_c_m2)
+    << ", \"rms_reference_m\": " << rms(c.hat.var_a_m2)
+    << ", \"rms_slam_m\": " << rms(c.hat.var_b_m2) << ", \"rms_scan_m\": " << rms(c.hat.var_c_m2)
+    << "}";
+  return o.str();
 }
 
 std::string scoreJson(const Score& s) {
@@ -667,7 +769,8 @@ int run(const Args& args) {
   Progress progress(!args.quiet);
   mbot::eval::Trajectory slam_track, odom_track, truth_track;
   std::vector<BagScan> bag_scans;
-  double key_no_return_m = NAN;  // the first scan's range_max
+  std::vector<ScanPoints> scan_points;  // --reference-check
+  double key_no_return_m = NAN;         // the first scan's range_max
   // The newest two odom -> base transforms, for extrapolating past the bag's end.
   std::vector<geometry_msgs::TransformStamped> last_odom;
   double extrapolated_from_s = INFINITY;
@@ -687,6 +790,14 @@ int run(const Args& args) {
     const Pose2D& pose = o.update.pose;
     writeTum(traj, o.stamp_s, pose);
     slam_track.push_back({o.stamp_s, pose});
+    if (args.reference_check) {
+      ScanPoints sp;
+      sp.stamp_s = o.stamp_s;
+      for (const mbot::common::LaserRay& r : pipeline->lastRays().rays) {
+        if (r.hit) sp.points.push_back({r.end_x, r.end_y});
+      }
+      scan_points.push_back(std::move(sp));
+    }
     if (backend) {
       const auto graph_start = std::chrono::steady_clock::now();
       backend->addScan(o.stamp_s, pose, pipeline->lastRays(), &o.odom);
@@ -877,6 +988,8 @@ int run(const Args& args) {
   Reference reference;
   bool scored = false;
   Score slam_score, odom_score;
+  ReferenceCheck reference_check;
+  bool checked = false;
   if (!args.reference.empty()) {
     if (!loadReference(args.reference, bag_scans, key_no_return_m, &reference, &error)) {
       std::cerr << "slam_offline: --reference: " << error << "\n";
@@ -891,6 +1004,13 @@ int run(const Args& args) {
     slam_score = score(slam_track, reference.trajectory, rel, args.reference_max_dt_s);
     odom_score = score(odom_track, reference.trajectory, rel, args.reference_max_dt_s);
     scored = true;
+    if (args.reference_check && !args.reference.empty()) {
+      std::sort(scan_points.begin(), scan_points.end(),
+                [](const ScanPoints& x, const ScanPoints& y) { return x.stamp_s < y.stamp_s; });
+      reference_check =
+          checkReference(slam_track, slam_score.relations, scan_points, args.reference_max_dt_s);
+      checked = true;
+    }
     // For plots (eval_slam.py): the reference, and both estimates laid on it by their alignment.
     if (!args.reference.empty() && !reference.trajectory.empty()) {
       std::ofstream ref_out(dir + "/reference.tum"), slam_al(dir + "/trajectory_aligned.tum"),
@@ -952,6 +1072,9 @@ int run(const Args& args) {
             << ", \"max_dt_s\": " << jsonNumber(args.reference_max_dt_s) << "},\n"
             << "  \"score_slam\": " << scoreJson(slam_score) << ",\n"
             << "  \"score_odometry\": " << scoreJson(odom_score) << ",\n";
+    if (checked) {
+      metrics << "  \"reference_check\": " << referenceCheckJson(reference_check) << ",\n";
+    }
   }
   metrics << "  \"params\": {";
   bool first = true;
@@ -1006,6 +1129,16 @@ int run(const Args& args) {
                   "ATE mean m", "ATE max m", "relations", "rel trans m", "rel rot deg");
       printScoreRow("SLAM", slam_score);
       printScoreRow("odometry", odom_score);
+      if (checked) {
+        const mbot::eval::ThreeCorneredHat& h = reference_check.hat;
+        auto rms = [](double var) { return var >= 0.0 ? std::sqrt(var) : NAN; };
+        std::printf(
+            "  reference check: %d of %d relations matched scan to scan; mean differences "
+            "reference-SLAM %.4f, reference-scan %.4f, SLAM-scan %.4f m; own error (rms, "
+            "three-cornered hat) reference %.4f, SLAM %.4f, scan-to-scan %.4f m\n",
+            reference_check.matched, reference_check.relations, h.mean_ab_m, h.mean_ac_m,
+            h.mean_bc_m, rms(h.var_a_m2), rms(h.var_b_m2), rms(h.var_c_m2));
+      }
     }
     std::printf("slam_offline: wrote %s/{trajectory.tum,odometry.tum,map.yaml,metrics.json}\n",
                 dir.c_str());

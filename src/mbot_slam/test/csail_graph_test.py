@@ -24,12 +24,16 @@ DATASETS = slam_offline_test.DATASETS
 LOG = os.path.join(DATASETS, 'carmen', 'mit-csail.clf')
 REFERENCE = os.path.join(DATASETS, 'carmen', 'csail-corrected.log.gz')
 # The targets are ATE 0.10 m and relative 0.030 m. Measured with the defaults (README
-# "Pose-graph back end"): ATE 0.106 m, relative 0.0310 m with the front end's seed 1 (0.116 /
-# 0.0310 and 0.096 / 0.0322 m with seeds 2 / 3): the targets are not quite reached, so the bounds
-# sit just above that seed spread and catch a regression (the previous back end: 0.129 / 0.031,
-# and 0.13 .. 1.1 m under small changes).
+# "Pose-graph back end"): ATE 0.094 / 0.095 / 0.086 m, relative 0.0314 / 0.0318 / 0.0316 m with
+# the front end's seeds 1 / 2 / 3: the relative target is not quite reached. The bounds sit
+# above the seed spread of an earlier back end (0.116 m / 0.0322 m) and catch a regression (the
+# back end before that: 0.129 / 0.031, and 0.13 .. 1.1 m under small changes).
 MAX_ATE_M = 0.125
 MAX_REL_TRANS_M = 0.034
+# --reference-check: on the pairs whose scans match each other well, the three-cornered hat of
+# (reference, SLAM, scan-to-scan) gives each one's own error per pair: measured 0.036 m for the
+# GMapping-corrected reference, 0.016 m for the SLAM, 0.006 m for the scan-to-scan fits over 178
+# of 405 pairs. The SLAM must stay locally finer than the reference it is scored against.
 
 
 @unittest.skipUnless(os.path.exists(LOG) and os.path.exists(REFERENCE),
@@ -43,7 +47,8 @@ class CsailGraphTest(unittest.TestCase):
             out = os.path.join(tmp, 'out')
             proc = subprocess.run([slam_offline_test.RUNNER, bag, '--out', out, '--config', slam_offline_test.CONFIG,
                                    '--config', slam_offline_test.BUILDING,
-                                   '--reference', REFERENCE, '--backend', 'graph', '--quiet'],
+                                   '--reference', REFERENCE, '--reference-check', '--backend',
+                                   'graph', '--quiet'],
                                   stderr=subprocess.PIPE, universal_newlines=True)
             self.assertEqual(proc.returncode, 0, proc.stderr)
             with open(os.path.join(out, 'metrics.json')) as f:
@@ -58,6 +63,11 @@ class CsailGraphTest(unittest.TestCase):
                                        s['relations'], g['keyframes'], g['closures'],
                                        g['closures_agreeing'], g['closures_removed'],
                                        m['real_time_factor']))
+            c = m['reference_check']
+            print('reference check: %d of %d pairs matched scan to scan; own error per pair '
+                  '(three-cornered hat): reference %s m, SLAM %s m, scan-to-scan %s m'
+                  % (c['matched'], c['relations'], c['rms_reference_m'], c['rms_slam_m'],
+                     c['rms_scan_m']))
             png = os.environ.get('CSAIL_MAP_PNG')
             if png and shutil.which('pnmtopng'):
                 with open(png, 'wb') as f:
@@ -67,6 +77,10 @@ class CsailGraphTest(unittest.TestCase):
             self.assertGreater(g['closures'], 0)
             self.assertLessEqual(s['ate_rmse_m'], MAX_ATE_M)
             self.assertLessEqual(s['rel_trans_mean_m'], MAX_REL_TRANS_M)
+            self.assertGreater(c['matched'], 100)
+            self.assertIsNotNone(c['rms_slam_m'])
+            self.assertIsNotNone(c['rms_reference_m'])
+            self.assertLess(c['rms_slam_m'], c['rms_reference_m'])
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
 

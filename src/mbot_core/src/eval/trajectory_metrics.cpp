@@ -17,6 +17,10 @@ bool finitePose(const StampedPose& s) {
          std::isfinite(s.pose.theta);
 }
 
+bool finitePose(const Pose2D& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+}
+
 double meanOf(const std::vector<double>& v) {
   double sum = 0.0;
   for (double x : v) sum += x;
@@ -169,6 +173,40 @@ RelativeErrorResult relativePoseError(const Trajectory& estimate,
     r.rot_max_rad = std::max(r.rot_max_rad, rot[i]);
   }
   return r;
+}
+
+ThreeCorneredHat threeCorneredHat(const std::vector<Pose2D>& a, const std::vector<Pose2D>& b,
+                                  const std::vector<Pose2D>& c) {
+  ThreeCorneredHat h;
+  const size_t n = std::min(a.size(), std::min(b.size(), c.size()));
+  double v_ab = 0.0, v_ac = 0.0, v_bc = 0.0;
+  auto diff = [](const Pose2D& x, const Pose2D& y) {
+    const Pose2D e = geometry::between(x, y);
+    return std::hypot(e.x, e.y);
+  };
+  for (size_t i = 0; i < n; ++i) {
+    if (!finitePose(a[i]) || !finitePose(b[i]) || !finitePose(c[i])) continue;
+    const double ab = diff(a[i], b[i]), ac = diff(a[i], c[i]), bc = diff(b[i], c[i]);
+    h.mean_ab_m += ab;
+    h.mean_ac_m += ac;
+    h.mean_bc_m += bc;
+    v_ab += ab * ab;
+    v_ac += ac * ac;
+    v_bc += bc * bc;
+    ++h.pairs;
+  }
+  if (h.pairs == 0) return h;
+  const double k = 1.0 / h.pairs;
+  h.mean_ab_m *= k;
+  h.mean_ac_m *= k;
+  h.mean_bc_m *= k;
+  v_ab *= k;
+  v_ac *= k;
+  v_bc *= k;
+  h.var_a_m2 = 0.5 * (v_ab + v_ac - v_bc);
+  h.var_b_m2 = 0.5 * (v_ab + v_bc - v_ac);
+  h.var_c_m2 = 0.5 * (v_ac + v_bc - v_ab);
+  return h;
 }
 
 }  // namespace mbot::eval

@@ -89,6 +89,26 @@ struct RelativeErrorResult {
 RelativeErrorResult relativePoseError(const Trajectory& estimate,
                                       const std::vector<Relation>& relations, double max_dt_s);
 
+// How good is the reference? The three-cornered hat (Gray and Allan 1974, from clock
+// comparisons): three independent measurements a, b, c of the same relative motions (e.g. a
+// reference trajectory's, a SLAM estimate's and a scan-to-scan match's) with error variances
+// sa, sb, sc give V_ab = sa + sb, V_ac = sa + sc, V_bc = sb + sc for the mean squared
+// differences (translation of between(x_i, y_i)), hence sa = (V_ab + V_ac - V_bc) / 2 and so on.
+// A negative value means the errors were not independent (or too few pairs); it is reported as
+// it comes. Lists of unequal length use the common prefix; non-finite triples are skipped.
+struct ThreeCorneredHat {
+  int pairs = 0;
+  double mean_ab_m = 0.0;  // mean translational difference |between(a_i, b_i)|
+  double mean_ac_m = 0.0;
+  double mean_bc_m = 0.0;
+  double var_a_m2 = 0.0;  // each measurement's own translational error variance (m^2)
+  double var_b_m2 = 0.0;
+  double var_c_m2 = 0.0;
+};
+ThreeCorneredHat threeCorneredHat(const std::vector<geometry::Pose2D>& a,
+                                  const std::vector<geometry::Pose2D>& b,
+                                  const std::vector<geometry::Pose2D>& c);
+
 // The index of the sample of a time-sorted trajectory nearest to t within max_dt_s, or -1.
 long nearestSample(const Trajectory& trajectory, double t, double max_dt_s);
 
