@@ -15,14 +15,24 @@ constexpr double kSqrt2 = 1.41421356237309504880;
 constexpr int kDc[8] = {1, 0, -1, 0, 1, -1, -1, 1};
 constexpr int kDr[8] = {0, 1, 0, -1, 1, 1, -1, -1};
 
-// Pruned moves (pure-grid search). A node i reached from its parent p by move k needs not
-// try a neighbour j that p reaches directly by an allowed move strictly cheaper than the
-// move k plus the move i -> j (or j == p): p was expanded before i, so j already holds a g at
-// most that, and the move from i could not improve it. kPruned[k][moves of p] is the mask of
-// i's moves to skip; k == 8 (the start, no parent) skips nothing. Only for uniform costs: with
-// obstacle penalties the direct move may be dearer (then only the parent itself is skipped).
-// log2 of the open list's buckets per straight move (see setGrid()).
+// Pruned moves. A node i reached from its parent p by move k needs not try a neighbour j that
+// p reaches directly by an allowed move no dearer than the move k plus the move i -> j (or
+// j == p): p was expanded before i, so j already holds a g at most that, and the move from i
+// could not improve it. PruneTable::mask[k][moves of p] is the mask of i's moves to skip with
+// uniform costs (direct move strictly shorter); k == 8 (the start, no parent) skips nothing.
+// With obstacle penalties a direct diagonal p -> j may be dearer than two straight moves
+// through a cheaper i, but a direct straight move p -> j never is: it costs
+// straight + q(p) + q(j), and every move costs at least straight + the q of both its ends, so
+// p -> i -> j costs at least 2 straight + q(p) + q(j) (also in the integer units, where a
+// diagonal's q part is floor((q(a) + q(b)) * diag / straight) >= q(a) + q(b)).
+// PruneTable::band_mask skips j == p and the j that p reaches by an allowed straight move:
+// for a diagonal k that is the uniform-cost set, for a straight k the uniform-cost set less
+// the two diagonal ones.
+// log2 of the open list's buckets per straight move (see setGrid()): finer for uniform costs,
+// whose few distinct keys are usually in buckets of their own anyway; coarser with penalties,
+// where keys are spread and a bucket per key costs a bucket change per pop.
 constexpr int kBucketFraction = 9;
+constexpr int kBandBucketFraction = 7;
 
 // A bucket's entries in push order -> key descending, push order kept among equal keys (a
 // stable sort), so the back is the smallest key pushed last. Usually already so or short
@@ -68,17 +78,19 @@ void sortBucket(std::vector<Entry>* bucket, std::vector<Entry>* scratch) {
 
 struct PruneTable {
   uint8_t mask[9][256];
-  uint8_t parent_only[9];
-  PruneTable() : mask{}, parent_only{} {
+  uint8_t band_mask[9][256];
+  PruneTable() : mask{}, band_mask{} {
     for (int k = 0; k < 8; ++k) {
       const double ck = k >= 4 ? kSqrt2 : 1.0;
       for (int mp = 0; mp < 256; ++mp) {
         uint8_t m = 0;
+        uint8_t b = 0;
         for (int d = 0; d < 8; ++d) {
           const int x = kDc[k] + kDc[d];  // j relative to p
           const int y = kDr[k] + kDr[d];
           if (x == 0 && y == 0) {
             m |= static_cast<uint8_t>(1u << d);
+            b |= static_cast<uint8_t>(1u << d);
             continue;
           }
           for (int e = 0; e < 8; ++e) {
@@ -86,14 +98,11 @@ struct PruneTable {
             const double direct = e >= 4 ? kSqrt2 : 1.0;
             const double via_i = ck + (d >= 4 ? kSqrt2 : 1.0);
             if (direct < via_i - 1e-9) m |= static_cast<uint8_t>(1u << d);
+            if (e < 4) b |= static_cast<uint8_t>(1u << d);
           }
         }
         mask[k][mp] = m;
-      }
-      for (int d = 0; d < 8; ++d) {
-        if (kDc[k] + kDc[d] == 0 && kDr[k] + kDr[d] == 0) {
-          parent_only[k] = static_cast<uint8_t>(1u << d);
-        }
+        band_mask[k][mp] = b;
       }
     }
   }
@@ -231,12 +240,12 @@ void AStarPlanner::setGrid(const ObstacleDistanceGrid& grid) {
   h_diag_ = diag_units_ + ((2 * q_min * diag_units_) >> unit_shift_);
 
   // Bucket queue geometry: window = the dearest move + the dearest heuristic move; buckets of
-  // 2^-kBucketFraction of a straight move (so that a bucket rarely holds more than one distinct
-  // key), widened until at most 4096 buckets span the window plus one bucket.
+  // 2^-kBucketFraction (2^-kBandBucketFraction with penalties) of a straight move, widened until
+  // at most 4096 buckets span the window plus one bucket.
   const uint64_t max_q = quantise(max_penalty);
   const uint64_t max_move = diag_units_ + ((2 * max_q * diag_units_) >> unit_shift_);
   window_units_ = max_move + h_diag_ + 1;
-  bucket_shift_ = std::max(0, unit_shift_ - kBucketFraction);
+  bucket_shift_ = std::max(0, unit_shift_ - (use_band_ ? kBandBucketFraction : kBucketFraction));
   while ((window_units_ >> bucket_shift_) + 2 > 4096) ++bucket_shift_;
   size_t bucket_count = 64;
   while (bucket_count < (window_units_ >> bucket_shift_) + 2) bucket_count *= 2;
@@ -427,23 +436,26 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
     const uint64_t q_i = kBand ? qs[i] : 0;
     const int from = parent_move[i];
     unsigned todo = moves[i];
-    if (kBand) {
-      todo &= ~static_cast<unsigned>(kPrune.parent_only[from]);
-    } else if (from < 8) {
-      todo &= ~static_cast<unsigned>(kPrune.mask[from][moves[i - offset[from]]]);
+    if (from < 8) {
+      const unsigned mp = moves[i - offset[from]];
+      todo &= ~static_cast<unsigned>(kBand ? kPrune.band_mask[from][mp] : kPrune.mask[from][mp]);
     }
     for (unsigned m = todo; m != 0; m &= m - 1) {
       const int k = __builtin_ctz(m);
       const int32_t j = i + offset[k];
       const uint64_t sj = state[j];
-      if (sj >= closed_tag) continue;
+      if (!kBand && sj >= closed_tag) continue;
       uint64_t cost = step[k >= 4];
       if (kBand) {
         const uint64_t q = q_i + qs[j];
         cost += k >= 4 ? (q * diag_units_) >> shift : q;
       }
       const uint64_t ng = g_i + cost;
-      if (sj < open_tag || (open_tag | ng) < sj) {
+      // With penalties whether a neighbour is closed and whether it improves are hard to
+      // predict: one branch for both (a closed state is >= closed_tag) is faster than two.
+      const bool better = kBand ? (sj < open_tag) | (((open_tag | ng) < sj) & (sj < closed_tag))
+                                : sj < open_tag || (open_tag | ng) < sj;
+      if (better) {
         state[j] = open_tag | ng;
         parent_move[j] = static_cast<uint8_t>(k);
         push(ng + heuristic(col + kDc[k], row + kDr[k]), j);

@@ -24,7 +24,8 @@
 // allows (O(1) push and pop, ties to the newest entry); the per-cell state is 8 bytes (a
 // search stamp and g in one word, nothing cleared between plans) beside a static byte of
 // allowed moves; and a node does not retry the neighbours its parent reached more cheaply
-// (uniform costs) or the parent itself (cost band). A plan allocates only its result.
+// (uniform costs: all of them; cost band: those one straight move from the parent, which never
+// cost more). A plan allocates only its result.
 #pragma once
 
 #include <cstddef>
