@@ -351,11 +351,12 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
   size_t cur = (last >> bshift) & bucket_mask;
   std::vector<OpenEntry>* const buckets = buckets_.data();
   uint64_t* const bits = bucket_bits_.data();
-  auto push = [&](uint64_t key, int32_t index) __attribute__((always_inline)) {
+  auto push = [&](uint64_t key, int32_t index, unsigned todo, int move)
+      __attribute__((always_inline)) {
     key = std::max(key, last);  // never needed with a consistent heuristic: a safeguard
     const size_t b = (key >> bshift) & bucket_mask;
     std::vector<OpenEntry>& v = buckets[b];
-    const OpenEntry e{key, index};
+    const OpenEntry e{key, index, static_cast<uint8_t>(todo), static_cast<uint8_t>(move)};
     if (b != cur) {
       v.push_back(e);
       bits[b >> 6] |= uint64_t{1} << (b & 63);
@@ -407,19 +408,21 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
   const uint64_t row_magic = row_magic_;
   const int row_shift = row_shift_;
 
-  state[start_i] = open_tag;  // g = 0
-  parent_move[start_i] = 8;   // none
-  push(last, start_i);
+  state[start_i] = open_tag;               // g = 0
+  push(last, start_i, moves[start_i], 8);  // no parent: nothing pruned
 
   int expanded = 0;
   for (;;) {
     if (buckets[cur].empty() && !advance()) break;
     std::vector<OpenEntry>& v = buckets[cur];
-    const int32_t i = v.back().index;
-    last = v.back().key;
+    const OpenEntry top = v.back();
     v.pop_back();
+    const int32_t i = top.index;
+    last = top.key;
     const uint64_t s = state[i];
     if (s >= closed_tag) continue;  // stale entry
+    // The entry is the one of the node's g: its move is the node's parent move.
+    parent_move[i] = top.move;
     if (i == goal_i) {
       *found = true;
       break;
@@ -434,12 +437,9 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
     const int col = i - row * width_;
     const uint64_t g_i = s & kGMask;
     const uint64_t q_i = kBand ? qs[i] : 0;
-    const int from = parent_move[i];
-    unsigned todo = moves[i];
-    if (from < 8) {
-      const unsigned mp = moves[i - offset[from]];
-      todo &= ~static_cast<unsigned>(kBand ? kPrune.band_mask[from][mp] : kPrune.mask[from][mp]);
-    }
+    const unsigned moves_i = moves[i];
+    const uint8_t* const prune = kBand ? kPrune.band_mask[0] : kPrune.mask[0];
+    const unsigned todo = top.todo;
     for (unsigned m = todo; m != 0; m &= m - 1) {
       const int k = __builtin_ctz(m);
       const int32_t j = i + offset[k];
@@ -457,8 +457,8 @@ void AStarPlanner::search(int32_t start_i, int32_t goal_i, int goal_col, int goa
                                 : sj < open_tag || (open_tag | ng) < sj;
       if (better) {
         state[j] = open_tag | ng;
-        parent_move[j] = static_cast<uint8_t>(k);
-        push(ng + heuristic(col + kDc[k], row + kDr[k]), j);
+        push(ng + heuristic(col + kDc[k], row + kDr[k]), j, moves[j] & ~prune[k * 256 + moves_i],
+             k);
       }
     }
   }

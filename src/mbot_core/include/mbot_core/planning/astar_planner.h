@@ -187,9 +187,15 @@ class AStarPlanner {
   // for a later bucket is only appended, and its bucket is sorted when it becomes the current one.
   // Stale entries (a node reached again more cheaply) are dropped when popped: their node is
   // closed by then.
+  // Beside the key and the cell, what the node does when popped for this entry (the entry of
+  // its final g, the others being stale): its parent move and the moves it tries (its allowed
+  // moves less those pruned for that parent), fixed at the push so that a pop reads no other
+  // cell before the neighbours.
   struct OpenEntry {
     uint64_t key;
     int32_t index;
+    uint8_t todo;
+    uint8_t move;  // 8 = none (the start)
   };
   std::vector<std::vector<OpenEntry>> buckets_;
   std::vector<OpenEntry> scratch_;     // for sorting a bucket
