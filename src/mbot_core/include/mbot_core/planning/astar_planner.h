@@ -21,7 +21,8 @@
 // integer costs (2^24 units per straight move, so the path found is optimal within ~1e-7
 // relative of the double formula above, and PlanResult::cost is recomputed in double from it);
 // the open list is a circular bucket queue over the window of keys a consistent heuristic
-// allows (O(1) push and pop, ties to the newest entry); the per-cell state is 8 bytes (a
+// allows (O(1) push and pop, ties to the newest entry; an entry carries its node's parent move
+// and the moves it will try, so a pop reads no other cell first); the per-cell state is 8 bytes (a
 // search stamp and g in one word, nothing cleared between plans) beside a static byte of
 // allowed moves; and a node does not retry the neighbours its parent reached more cheaply
 // (uniform costs: all of them; cost band: those one straight move from the parent, which never
