@@ -21,10 +21,12 @@
 // integer costs (2^24 units per straight move, so the path found is optimal within ~1e-7
 // relative of the double formula above, and PlanResult::cost is recomputed in double from it);
 // the open list is a circular bucket queue over the window of keys a consistent heuristic
-// allows (O(1) push and pop, ties to the newest entry); the per-cell state is 8 bytes (a
+// allows (O(1) push and pop, ties to the newest entry; an entry carries its node's parent move
+// and the moves it will try, so a pop reads no other cell first); the per-cell state is 8 bytes (a
 // search stamp and g in one word, nothing cleared between plans) beside a static byte of
 // allowed moves; and a node does not retry the neighbours its parent reached more cheaply
-// (uniform costs) or the parent itself (cost band). A plan allocates only its result.
+// (uniform costs: all of them; cost band: those one straight move from the parent, which never
+// cost more). A plan allocates only its result.
 #pragma once
 
 #include <cstddef>
@@ -186,9 +188,15 @@ class AStarPlanner {
   // for a later bucket is only appended, and its bucket is sorted when it becomes the current one.
   // Stale entries (a node reached again more cheaply) are dropped when popped: their node is
   // closed by then.
+  // Beside the key and the cell, what the node does when popped for this entry (the entry of
+  // its final g, the others being stale): its parent move and the moves it tries (its allowed
+  // moves less those pruned for that parent), fixed at the push so that a pop reads no other
+  // cell before the neighbours.
   struct OpenEntry {
     uint64_t key;
     int32_t index;
+    uint8_t todo;
+    uint8_t move;  // 8 = none (the start)
   };
   std::vector<std::vector<OpenEntry>> buckets_;
   std::vector<OpenEntry> scratch_;     // for sorting a bucket
