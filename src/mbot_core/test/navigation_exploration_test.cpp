@@ -111,6 +111,14 @@ TEST(NavigationExplorerOptions, ValidateNamesTheField) {
   o.home_tolerance_m = -0.1;
   EXPECT_NE(o.validate().find("home_tolerance_m"), std::string::npos);
   o = ExplorerOptions{};
+  o.goal_reached_radius_m = -0.1;
+  EXPECT_NE(o.validate().find("goal_reached_radius_m"), std::string::npos);
+  o = ExplorerOptions{};
+  o.goal_frontier_seen_fraction = 1.5;
+  EXPECT_NE(o.validate().find("goal_frontier_seen_fraction"), std::string::npos);
+  o.goal_frontier_seen_fraction = NAN;
+  EXPECT_NE(o.validate().find("goal_frontier_seen_fraction"), std::string::npos);
+  o = ExplorerOptions{};
   o.frontier.target_radius_m = 0.0;
   EXPECT_NE(o.validate("ex.").find("ex.frontier.target_radius_m"), std::string::npos);
   EXPECT_THROW(FrontierExplorer{o}, std::invalid_argument);
@@ -171,6 +179,80 @@ TEST(NavigationExplorer, VanishedFrontierSwitchesGoalWithoutBlacklisting) {
   EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kRightX, kTargetY)) << s.goal_x_m;
   EXPECT_EQ(s.blacklisted, 0);
   EXPECT_NE(s.message.find("explored"), std::string::npos) << s.message;
+}
+
+TEST(NavigationExplorer, GoalWithinReachedRadiusCountsAsReached) {
+  ExplorerOptions o;
+  o.goal_reached_radius_m = 0.15;
+  FrontierExplorer ex{o};
+  FakePlanner planner;
+  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_TRUE(s.new_goal);
+  ASSERT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY));
+  // 0.2 m away (0.85 -> 0.65 was 0.2 m at the start): not yet.
+  s = ex.update(corridor(), Pose2D{0.82, 0.25, 0.0}, GoalFeedback::kActive, 0.5, planner.fn());
+  EXPECT_FALSE(s.new_goal) << s.message;
+  EXPECT_EQ(s.blacklisted, 0);
+  // 0.1 m away: reached without the controller's feedback, blacklisted, the next goal follows
+  // at once (no stop).
+  s = ex.update(corridor(), Pose2D{0.75, 0.25, 0.0}, GoalFeedback::kActive, 1.0, planner.fn());
+  EXPECT_TRUE(s.new_goal) << s.message;
+  EXPECT_FALSE(s.stop);
+  EXPECT_EQ(s.blacklisted, 1);
+  EXPECT_NE(s.message.find("goal_reached_radius_m"), std::string::npos) << s.message;
+  EXPECT_FALSE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY));
+}
+
+TEST(NavigationExplorer, GoalGivenWithinReachedRadiusNeedsTheControllersFeedback) {
+  ExplorerOptions o;
+  o.goal_reached_radius_m = 0.5;  // the first goal (0.2 m away) is given from within it
+  FrontierExplorer ex{o};
+  FakePlanner planner;
+  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_TRUE(s.new_goal);
+  s = ex.update(corridor(), kRobot, GoalFeedback::kActive, 0.5, planner.fn());
+  EXPECT_FALSE(s.new_goal) << s.message;
+  EXPECT_EQ(s.blacklisted, 0);
+  s = ex.update(corridor(), kRobot, GoalFeedback::kReached, 1.0, planner.fn());
+  EXPECT_TRUE(s.new_goal) << s.message;
+  EXPECT_EQ(s.blacklisted, 1);
+}
+
+TEST(NavigationExplorer, GoalIsDroppedOnceItsFrontierIsSeen) {
+  // The left end (col 0) turns out free and a side opening shows above cols 0-2: the goal's
+  // frontier (col 1, rows 1-3) is 2/3 seen, a new frontier (row 3, cols 0-2) lies within reach
+  // of the goal. The vanish rule keeps the goal; the seen rule (at <= 2/3) drops it.
+  const std::string mid = "." + std::string(28, '.') + "?";
+  const OccupancyMap later =
+      makeMap({"???" + std::string(27, '#'), mid, mid, mid, std::string(30, '#')});
+  for (const double fraction : {0.0, 0.9, 0.6}) {
+    SCOPED_TRACE("goal_frontier_seen_fraction " + std::to_string(fraction));
+    ExplorerOptions o;
+    o.goal_frontier_seen_fraction = fraction;
+    FrontierExplorer ex{o};
+    FakePlanner planner;
+    ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+    ASSERT_TRUE(s.new_goal);
+    ASSERT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY));
+    s = ex.update(later, kRobot, GoalFeedback::kActive, 0.5, planner.fn());
+    EXPECT_EQ(s.blacklisted, 0);
+    if (fraction == 0.6) {
+      EXPECT_TRUE(s.new_goal) << s.message;
+      EXPECT_NE(s.message.find("seen"), std::string::npos) << s.message;
+    } else {
+      EXPECT_FALSE(s.new_goal) << s.message;
+      EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY));
+    }
+  }
+  // A frontier cell that is unknown again is not seen.
+  ExplorerOptions o;
+  o.goal_frontier_seen_fraction = 0.1;
+  FrontierExplorer ex{o};
+  FakePlanner planner;
+  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_TRUE(s.new_goal);
+  s = ex.update(corridor("??"), kRobot, GoalFeedback::kActive, 0.5, planner.fn());
+  EXPECT_FALSE(s.new_goal) << s.message;
 }
 
 TEST(NavigationExplorer, UnplannableFrontierIsBlacklistedAndTheNextOneTried) {
@@ -532,7 +614,7 @@ struct ClosedLoopResult {
 };
 
 // Explores the maze from `home` (the start pose) until done/failed or 1200 s simulated.
-ClosedLoopResult exploreMaze(const Pose2D& home) {
+ClosedLoopResult exploreMaze(const Pose2D& home, const ExplorerOptions& explorer_options = {}) {
   const sim::World world(makeMaze());
 
   common::LogOddsGridOptions grid_options;
@@ -628,7 +710,7 @@ ClosedLoopResult exploreMaze(const Pose2D& home) {
     return planning::isPassable(dgrid, col, row, kClearance);
   };
 
-  FrontierExplorer explorer{ExplorerOptions{}};
+  FrontierExplorer explorer{explorer_options};
   explorer.setHome(home);
 
   constexpr double kDt = 0.05;  // 20 Hz control
@@ -639,6 +721,7 @@ ClosedLoopResult exploreMaze(const Pose2D& home) {
   double min_clearance = std::numeric_limits<double>::infinity();
   bool goal_given = false;
   ExplorerState final_state = ExplorerState::kExploring;
+  double explore_done_s = 0.0;  // the last switch to returning home
   ExplorerStep last_step;
   std::string last_message;
   const bool verbose = std::getenv("MBOT_EXPLORE_VERBOSE") != nullptr;
@@ -681,6 +764,10 @@ ClosedLoopResult exploreMaze(const Pose2D& home) {
         controller.clear();
         goal_given = false;
       }
+      if (last_step.state == ExplorerState::kReturningHome &&
+          final_state != ExplorerState::kReturningHome) {
+        explore_done_s = t;
+      }
       final_state = last_step.state;
       if (final_state == ExplorerState::kDone || final_state == ExplorerState::kFailed) break;
     }
@@ -712,12 +799,13 @@ ClosedLoopResult exploreMaze(const Pose2D& home) {
   const double coverage = static_cast<double>(known) / reachable.size();
   const double home_error = std::hypot(pose.x - home.x, pose.y - home.y);
   std::printf(
-      "[ closed loop ] state %s after %.1f s simulated: %d goals, %d plan calls, %d blacklisted, "
+      "[ closed loop ] state %s after %.1f s simulated (exploration done at %.1f s): %d goals, %d "
+      "plan calls, %d blacklisted, "
       "coverage %.1f %% (%d / %zu reachable free cells), final error %.3f m / %.3f rad, "
       "collisions %d, min wall clearance %.3f m\n",
-      toString(final_state), t, goals, plans, last_step.blacklisted, 100.0 * coverage, known,
-      reachable.size(), home_error, std::remainder(pose.theta - home.theta, 2.0 * M_PI), collisions,
-      min_clearance);
+      toString(final_state), t, explore_done_s, goals, plans, last_step.blacklisted,
+      100.0 * coverage, known, reachable.size(), home_error,
+      std::remainder(pose.theta - home.theta, 2.0 * M_PI), collisions, min_clearance);
   std::printf("[ closed loop ] last message: %s\n", last_step.message.c_str());
   return ClosedLoopResult{final_state, last_step.message, coverage, home_error, collisions, t};
 }
@@ -729,6 +817,29 @@ TEST(NavigationExplorerClosedLoop, ExploresAMazeAndReturnsHome) {
   for (const Pose2D& home : {Pose2D{0.35, 0.5, 0.0}, Pose2D{3.6, 1.5, 2.0}}) {
     SCOPED_TRACE("start (" + std::to_string(home.x) + ", " + std::to_string(home.y) + ")");
     const ClosedLoopResult r = exploreMaze(home);
+    EXPECT_EQ(r.state, ExplorerState::kDone) << r.last_message;
+    EXPECT_GE(r.coverage, 0.95);
+    EXPECT_EQ(r.collisions, 0);
+    EXPECT_LT(r.home_error_m, 0.05);
+  }
+}
+
+// The same with re-targeting while driving (the shipped frontier_explorer.yaml values): as
+// complete and as safe.
+TEST(NavigationExplorerClosedLoop, ExploresAMazeWithRetargeting) {
+  ExplorerOptions options;
+  options.goal_reached_radius_m = 0.2;
+  options.goal_frontier_seen_fraction = 0.8;
+  if (const char* order = std::getenv("MBOT_EXPLORE_ORDER")) {
+    ASSERT_TRUE(parseFrontierOrder(order, &options.order)) << order;
+  }
+  if (const char* f = std::getenv("MBOT_EXPLORE_SEEN"))
+    options.goal_frontier_seen_fraction = std::atof(f);
+  if (const char* f = std::getenv("MBOT_EXPLORE_REACHED"))
+    options.goal_reached_radius_m = std::atof(f);
+  for (const Pose2D& home : {Pose2D{0.35, 0.5, 0.0}, Pose2D{3.6, 1.5, 2.0}}) {
+    SCOPED_TRACE("start (" + std::to_string(home.x) + ", " + std::to_string(home.y) + ")");
+    const ClosedLoopResult r = exploreMaze(home, options);
     EXPECT_EQ(r.state, ExplorerState::kDone) << r.last_message;
     EXPECT_GE(r.coverage, 0.95);
     EXPECT_EQ(r.collisions, 0);

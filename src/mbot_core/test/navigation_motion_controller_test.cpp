@@ -461,6 +461,48 @@ TEST(NavigationPursuit, RoundsShallowCornersWithoutStopping) {
   EXPECT_GT(min_v_near_corner, 0.15);
 }
 
+// corner_stop_rad above a right angle: the L's corner is rounded at speed (no turn in place),
+// cutting it by no more than a few centimetres; at the default the robot stops there.
+TEST(NavigationPursuit, CornerStopRadDecidesWhichCornersAreRounded) {
+  Path path;
+  path.waypoints = {Waypoint{0.0, 0.0}, Waypoint{1.5, 0.0}, Waypoint{1.5, 1.5}};
+  for (const double stop_rad : {0.87, 1.75}) {
+    SCOPED_TRACE(stop_rad);
+    MotionControllerOptions o = pursuitOptions();
+    o.corner_stop_rad = stop_rad;
+    MotionController c(o);
+    ASSERT_TRUE(c.setPath(path));
+    Pose2D pose{0.0, 0.0, 0.0};
+    bool turned = false;
+    double min_v_near_corner = 1.0;
+    double max_error = 0.0;
+    for (int i = 0; i < 600 && !c.goalReached(); ++i) {
+      const ControlCommand cmd = c.update(pose, 0.05);
+      if (i > 5 && cmd.status == ControllerStatus::kTurningInPlace) turned = true;
+      if (std::hypot(pose.x - 1.5, pose.y) < 0.15) {
+        min_v_near_corner = std::min(min_v_near_corner, cmd.v_m_s);
+      }
+      pose = integrate(pose, cmd.v_m_s, cmd.w_rad_s, 0.05);
+      max_error = std::max(max_error, distanceToPolyline(path.waypoints, pose.x, pose.y));
+    }
+    EXPECT_TRUE(c.goalReached());
+    if (stop_rad < M_PI / 2) {
+      EXPECT_TRUE(turned);
+      EXPECT_LT(min_v_near_corner, 0.01);
+      EXPECT_LT(max_error, 0.01);
+    } else {
+      EXPECT_FALSE(turned);
+      EXPECT_GT(min_v_near_corner, 0.1);
+      EXPECT_LT(max_error, 0.1);
+    }
+  }
+  MotionControllerOptions o = pursuitOptions();
+  o.corner_stop_rad = 0.0;
+  EXPECT_NE(o.validate("c/").find("c/corner_stop_rad"), std::string::npos);
+  o.corner_stop_rad = 3.5;
+  EXPECT_NE(o.validate("c/").find("c/corner_stop_rad"), std::string::npos);
+}
+
 // A robot that is not the kinematic model: the pose comes at 10 Hz, 60 ms late, with 2 mm / 5 mrad
 // noise, and the wheels reach the commanded twist through a 60 ms first-order lag (the firmware's
 // filtered wheel PID). The seed's law at Table V gains is compared on the same run.

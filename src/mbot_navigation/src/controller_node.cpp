@@ -47,6 +47,7 @@ bool loadControllerOptions(const ros::NodeHandle& pnh, ControllerNodeOptions* o,
   p.readInRange("max_integral_curvature", &c.max_integral_curvature, 0.0, 10.0);
   p.readInRange("corner_tolerance_m", &c.corner_tolerance_m, 0.001, 0.5);
   p.readInRange("align_tolerance_rad", &c.align_tolerance_rad, 0.001, 3.2);
+  p.readInRange("corner_stop_rad", &c.corner_stop_rad, 0.001, 3.2);
   readLocalizationHealthOptions(pnh, &p, &o->localization);
   readTfMaxFuture(&p, &o->tf_max_future_s);
   const std::string stability = nav::checkStrongStability(c.gains);

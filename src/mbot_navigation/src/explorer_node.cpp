@@ -37,6 +37,14 @@ bool loadExplorerOptions(const ros::NodeHandle& pnh, ExplorerNodeOptions* o, std
   p.read("return_home", &e.return_home);
   p.readInRange("home_tolerance_m", &e.home_tolerance_m, 0.0, 10.0);
   p.read("resume_on_new_frontier", &e.resume_on_new_frontier);
+  p.readInRange("goal_reached_radius_m", &e.goal_reached_radius_m, 0.0, 10.0);
+  p.readInRange("goal_frontier_seen_fraction", &e.goal_frontier_seen_fraction, 0.0, 1.0);
+  std::string order = nav::toString(e.order);
+  p.readNonEmpty("frontier_order", &order);
+  if (!nav::parseFrontierOrder(order, &e.order)) {
+    p.fail("parameter '" + pnh.resolveName("frontier_order") + "' = '" + order +
+           "' is not a frontier order: nearest_centroid or shortest_path");
+  }
   readTfMaxFuture(&p, &o->tf_max_future_s);
   const std::string invalid = e.validate(pnh.getNamespace() + "/");
   if (!invalid.empty()) p.fail(invalid);

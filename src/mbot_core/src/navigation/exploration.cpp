@@ -55,6 +55,17 @@ std::string ExplorerOptions::validate(const std::string& prefix) const {
   if (!(std::isfinite(home_tolerance_m) && home_tolerance_m >= 0.0)) {
     out << prefix << "home_tolerance_m: must be >= 0, got " << home_tolerance_m << "\n";
   }
+  if (order != FrontierOrder::kNearestCentroid && order != FrontierOrder::kShortestPath) {
+    out << prefix << "order: unknown frontier order " << static_cast<int>(order) << "\n";
+  }
+  if (!(std::isfinite(goal_reached_radius_m) && goal_reached_radius_m >= 0.0)) {
+    out << prefix << "goal_reached_radius_m: must be >= 0, got " << goal_reached_radius_m << "\n";
+  }
+  if (!(std::isfinite(goal_frontier_seen_fraction) && goal_frontier_seen_fraction >= 0.0 &&
+        goal_frontier_seen_fraction <= 1.0)) {
+    out << prefix << "goal_frontier_seen_fraction: must be in [0, 1], got "
+        << goal_frontier_seen_fraction << "\n";
+  }
   return out.str();
 }
 
@@ -72,6 +83,26 @@ const char* toString(ExplorerState state) {
       return "failed";
   }
   return "unknown";
+}
+
+const char* toString(FrontierOrder order) {
+  switch (order) {
+    case FrontierOrder::kNearestCentroid:
+      return "nearest_centroid";
+    case FrontierOrder::kShortestPath:
+      return "shortest_path";
+  }
+  return "unknown";
+}
+
+bool parseFrontierOrder(const std::string& text, FrontierOrder* order) {
+  for (const FrontierOrder o : {FrontierOrder::kNearestCentroid, FrontierOrder::kShortestPath}) {
+    if (text == toString(o)) {
+      *order = o;
+      return true;
+    }
+  }
+  return false;
 }
 
 const char* toString(GoalFeedback feedback) {
@@ -129,6 +160,34 @@ bool FrontierExplorer::goalServesFrontier(const common::OccupancyMap& map,
     }
   }
   return false;
+}
+
+double FrontierExplorer::goalFrontierSeenFraction(const common::OccupancyMap& map) const {
+  if (!goal_ || goal_->frontier_cells.empty()) return 0.0;
+  const int max_free = options_.frontier.max_free_value;
+  auto isFree = [&](int col, int row) {
+    const int v = map.at(col, row);
+    return v >= 0 && v <= max_free;
+  };
+  // Stored as world points: the map may have grown or moved since.
+  int seen = 0;
+  for (const WorldPoint& p : goal_->frontier_cells) {
+    const GridCell c = worldToCell(map, p.x, p.y);
+    // Unknown (again, or off the map) is not seen; known and not a frontier cell is.
+    if (map.at(c.col, c.row) == common::kUnknownCell) continue;
+    bool frontier = false;
+    if (isFree(c.col, c.row)) {
+      const int dc[4] = {1, -1, 0, 0};
+      const int dr[4] = {0, 0, 1, -1};
+      for (int k = 0; k < 4 && !frontier; ++k) {
+        const int nc = c.col + dc[k];
+        const int nr = c.row + dr[k];
+        frontier = map.inBounds(nc, nr) && map.at(nc, nr) == common::kUnknownCell;
+      }
+    }
+    if (!frontier) ++seen;
+  }
+  return static_cast<double>(seen) / static_cast<double>(goal_->frontier_cells.size());
 }
 
 void FrontierExplorer::fillGoal(ExplorerStep* step) const {
@@ -218,6 +277,12 @@ std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
     }
     if (std::isfinite(best)) out.push_back(Candidate{target.x, target.y, &f, true});
   }
+  if (options_.order == FrontierOrder::kShortestPath) {
+    // The detector's path distance to the frontier's target (the fallback's frontier too).
+    std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
+      return a.frontier->target_path_distance_m < b.frontier->target_path_distance_m;
+    });
+  }
   return out;
 }
 
@@ -246,7 +311,13 @@ bool FrontierExplorer::chooseFrontier(const common::OccupancyMap& map,
     const PlanCheck check =
         plan ? plan(c.x_m, c.y_m) : PlanCheck{false, 0.0, "no plan function", true};
     if (check.ok) {
-      goal_ = Goal{c.x_m, c.y_m, now_s, check.length_m, false};
+      goal_ = Goal{
+          c.x_m, c.y_m, now_s, check.length_m, false, std::hypot(c.x_m - robot.x, c.y_m - robot.y),
+          {}};
+      goal_->frontier_cells.reserve(c.frontier->cells.size());
+      for (const GridCell& cell : c.frontier->cells) {
+        goal_->frontier_cells.push_back(cellCenter(map, cell));
+      }
       step->new_goal = true;
       std::ostringstream msg;
       msg << "new frontier goal " << point(c.x_m, c.y_m)
@@ -287,7 +358,7 @@ void FrontierExplorer::finishExploring(double now_s, const PlanFunction& plan, E
       plan ? plan(home_->x, home_->y) : PlanCheck{false, 0.0, "no plan function", true};
   if (check.ok) {
     state_ = ExplorerState::kReturningHome;
-    goal_ = Goal{home_->x, home_->y, now_s, check.length_m, true};
+    goal_ = Goal{home_->x, home_->y, now_s, check.length_m, true, 0.0, {}};
     ++home_goals_;
     step->new_goal = true;
     std::ostringstream msg;
@@ -339,6 +410,17 @@ void FrontierExplorer::stepExploring(const common::OccupancyMap& map, const geom
       msg << "goal " << at << " not reached within " << options_.goal_timeout_s
           << " s, blacklisted; ";
       why = msg.str();
+      dropped = true;
+    } else if (options_.goal_reached_radius_m > 0.0 &&
+               goal_->start_distance_m > options_.goal_reached_radius_m &&
+               std::hypot(robot.x - goal_->x_m, robot.y - goal_->y_m) <=
+                   options_.goal_reached_radius_m) {
+      addToBlacklist(*goal_, "reached");
+      why = "goal " + at + " reached (within goal_reached_radius_m); ";
+      dropped = true;
+    } else if (options_.goal_frontier_seen_fraction > 0.0 &&
+               goalFrontierSeenFraction(map) >= options_.goal_frontier_seen_fraction) {
+      why = "frontier of goal " + at + " seen; ";
       dropped = true;
     } else if (!goalServesFrontier(map, step->frontiers)) {
       why = "frontier at goal " + at + " explored; ";

@@ -105,6 +105,9 @@ std::string MotionControllerOptions::validate(const std::string& prefix) const {
     out << prefix << "max_integral_curvature: must be >= 0, got " << max_integral_curvature << "\n";
   }
   positive("corner_tolerance_m", corner_tolerance_m);
+  if (!(finite(corner_stop_rad) && corner_stop_rad > 0.0 && corner_stop_rad <= M_PI)) {
+    out << prefix << "corner_stop_rad: must be in (0, pi], got " << corner_stop_rad << "\n";
+  }
   if (!(finite(align_tolerance_rad) && align_tolerance_rad > 0.0 &&
         align_tolerance_rad < turn_in_place_enter_rad)) {
     out << prefix << "align_tolerance_rad: must be in (0, turn_in_place_enter_rad), got "
@@ -203,7 +206,7 @@ bool MotionController::setPath(const Path& path) {
   for (size_t j = 1; j + 1 < m; ++j) {
     const double in = std::atan2(pts_[j].y - pts_[j - 1].y, pts_[j].x - pts_[j - 1].x);
     const double out = std::atan2(pts_[j + 1].y - pts_[j].y, pts_[j + 1].x - pts_[j].x);
-    stop_at_[j] = std::abs(geometry::angleDiff(out, in)) > options_.turn_in_place_enter_rad;
+    stop_at_[j] = std::abs(geometry::angleDiff(out, in)) > options_.corner_stop_rad;
   }
   pts_suffix_m_.assign(m, 0.0);
   for (size_t j = m - 1; j-- > 0;) {

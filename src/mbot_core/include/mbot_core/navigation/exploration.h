@@ -10,11 +10,16 @@
 //         is still there after standing at its target, i.e. one the sensor cannot resolve from
 //         there, is not chosen again and again);
 //       - feedback kFailed, or goal_timeout_s elapsed since it was given: blacklisted;
+//       - goal_reached_radius_m > 0, the robot is within it of the goal and the goal was given
+//         from farther: reached as above (the next goal is chosen while the robot still drives);
+//       - goal_frontier_seen_fraction > 0 and at least that fraction of the cells the goal's
+//         frontier had when chosen are no longer frontier cells: dropped (not blacklisted);
 //       - its frontier vanished: no cell of any detected frontier lies within
 //         target_radius_m + blacklist_radius_m of the goal (not blacklisted). A frontier that
 //         merely shrinks or moves a little keeps the goal, so the explorer does not switch goals
 //         on every map update (no thrashing), even when a nearer frontier appears meanwhile.
-//     Without a goal, goal candidates are tried nearest frontier centroid first, at most
+//     Without a goal, goal candidates are tried nearest frontier centroid first (or, with
+//     FrontierOrder::kShortestPath, shortest detector path to the frontier's target first), at most
 //     max_plan_attempts plan() calls per update. A frontier's candidate is its detector target
 //     (the navigable cell nearest the robot within target_radius_m of it), or, when that one is
 //     unusable, a fallback: the navigable cell nearest the frontier's middle (its cell nearest
@@ -59,6 +64,16 @@
 
 namespace mbot::navigation {
 
+// The order in which frontiers are tried as goals.
+enum class FrontierOrder {
+  kNearestCentroid,  // straight line robot -> frontier centroid (the seed's strategy)
+  kShortestPath,     // FrontierDetector's path distance robot -> the frontier's target
+};
+// "nearest_centroid", "shortest_path".
+const char* toString(FrontierOrder order);
+// False (and *order unchanged) for an unknown name.
+bool parseFrontierOrder(const std::string& text, FrontierOrder* order);
+
 struct ExplorerOptions {
   FrontierOptions frontier;          // passed to FrontierDetector
   double blacklist_radius_m = 0.25;  // a frontier whose target lies within this of a blacklisted
@@ -71,6 +86,16 @@ struct ExplorerOptions {
                                      // (>= 0); a larger final distance is mentioned in the message
   // While returning home, resume exploring when a usable frontier candidate appears.
   bool resume_on_new_frontier = true;
+  // Re-targeting while driving (0 = off for each):
+  // A frontier goal counts as reached (visited, blacklisted) once the robot is within this of it,
+  // when it was given from farther away: the next goal follows without a stop at the point. >= 0.
+  double goal_reached_radius_m = 0.0;
+  // A frontier goal is dropped (not blacklisted, like a vanished frontier) once at least this
+  // fraction of the cells its frontier had when the goal was chosen are known and no longer
+  // frontier cells (occupied, or free without an unknown 4-neighbour): the sensor has seen that
+  // frontier before the robot got there. In [0, 1].
+  double goal_frontier_seen_fraction = 0.0;
+  FrontierOrder order = FrontierOrder::kNearestCentroid;
 
   // "" when valid, else one "<prefix><field>: reason" line per bad field.
   std::string validate(const std::string& prefix = "") const;
@@ -151,6 +176,8 @@ class FrontierExplorer {
     double start_s = 0.0;
     double plan_length_m = 0.0;
     bool home = false;
+    double start_distance_m = 0.0;           // robot -> goal when it was given
+    std::vector<WorldPoint> frontier_cells;  // centres of its frontier's cells then
   };
 
   // A frontier goal candidate: the detector's target, or the fallback near the frontier's middle.
@@ -172,6 +199,8 @@ class FrontierExplorer {
   void addToBlacklist(const Goal& goal, const std::string& reason);
   // Whether the goal still lies near some frontier cell (see the header comment).
   bool goalServesFrontier(const common::OccupancyMap& map, const FrontierResult& result) const;
+  // Fraction of the goal's frontier cells that are no longer frontier cells on `map`.
+  double goalFrontierSeenFraction(const common::OccupancyMap& map) const;
   // Tries the candidate frontiers; sets a goal and fills step on success. Returns true when a
   // goal was set or the round must be retried later, false when no candidate is left.
   bool chooseFrontier(const common::OccupancyMap& map, const geometry::Pose2D& robot,

@@ -25,7 +25,7 @@
 //    segment the lateral error obeys e'' + (2 / L) e' + (2 / L^2) e = 0 per metre driven (L the
 //    lookahead): damping 0.71 at any speed, no overshoot to speak of, errors halve every ~0.35 L.
 //    The look-ahead point stays on the current segment's line at a sharp corner (turn above
-//    turn_in_place_enter_rad) and at the goal, so the robot drives straight into them, brakes to
+//    corner_stop_rad) and at the goal, so the robot drives straight into them, brakes to
 //    stop at them (creeping the last millimetres), turns in place at a corner until aligned within
 //    align_tolerance_rad with the next segment, and finishes the goal with the polar law (the last
 //    centimetres, and the final heading) as the seed does. Shallow corners are rounded within the
@@ -140,7 +140,7 @@ struct MotionControllerOptions {
   // resetCommand() (the robot was held still).
   double lateral_integral_gain = 30.0;
   double max_integral_curvature = 0.5;  // rad/m, >= 0
-  // A sharp corner (turn > turn_in_place_enter_rad) counts as reached once the robot's
+  // A sharp corner (turn > corner_stop_rad) counts as reached once the robot's
   // projection on the segment is this close to its end (> 0). The robot brakes to reach the
   // edge of this tolerance and creeps the rest at 0.03 m/s, so it stops within millimetres of
   // it. At the goal the same with half of goal_position_tolerance_m along the path: pursuit's goal
@@ -150,6 +150,10 @@ struct MotionControllerOptions {
   // this angle of the heading; in (0, turn_in_place_enter_rad). Smaller than the polar law's
   // exit: the lateral error a residual heading error leaves is ~ heading error * lookahead.
   double align_tolerance_rad = 0.05;
+  // Pursuit only. A corner whose turn exceeds this is sharp: the robot stops there and turns in
+  // place; shallower ones are rounded within the lookahead at the curvature's speed (w = v kappa
+  // within max_angular_speed_rad_s). In (0, pi]; the default is turn_in_place_enter_rad's.
+  double corner_stop_rad = 0.87;
 
   // Returns "" when valid, else "<prefix>field: reason" lines (including Eq. 5 failures).
   std::string validate(const std::string& prefix = "") const;
