@@ -20,6 +20,8 @@
   <arg name="report_file" default="" doc="also write the summary as JSON here"/>
   <arg name="timeout_s" default="900" doc="give up after this much sim time"/>
   <arg name="exit_when_done" default="true" doc="shut everything down after the report"/>
+  <arg name="params_file" default="" doc="optional YAML of node parameters loaded last (overrides
+       the config files), e.g. {frontier_explorer: {goal_reached_radius_m: 0.3}}"/>
 
   <include file="$(find mbot_bringup)/launch/navigate.launch">
     <arg name="robot" value="$(arg robot)"/>
@@ -48,4 +50,6 @@
     <param name="home_x" value="$(arg x)"/>
     <param name="home_y" value="$(arg y)"/>
   </node>
+
+  <rosparam command="load" file="$(arg params_file)" if="$(eval arg('params_file') != '')"/>
 </launch>

@@ -6,6 +6,9 @@ Worlds (see worlds/README.md):
           fixed seed as a random spanning tree of the cells plus a few extra openings (loops).
   arena   empty walled 4 x 4 m room, (0, 0) at its centre.
   office  12 x 10 m floor: rooms on both sides of a 1.2 m corridor, 0.8 m doorways, furniture.
+  campus  24 x 21 m floor (larger than the SLAM grid's default size): 4 x 3 rooms of 6 x 7 m
+          joined by 1 m doorways (a random spanning tree of the rooms plus a few extra doors,
+          fixed seed) and furniture along the walls.
 
 Every world is made so that the robot's start pose (0, 0, heading 0) lies in free space, far from
 any wall. Output is deterministic: the same script writes byte-identical files on every run, and
@@ -31,6 +34,9 @@ ROBOT_RADIUS_M = 0.10  # MBot Classic plate radius 0.09 m plus a little clearanc
 MAZE_SEED = 550        # ROB 550
 MAZE_COLS, MAZE_ROWS, MAZE_CELL_M = 6, 5, 0.6
 MAZE_EXTRA_OPENINGS = 3
+CAMPUS_SEED = 2026
+CAMPUS_COLS, CAMPUS_ROWS, CAMPUS_ROOM_W_M, CAMPUS_ROOM_H_M = 4, 3, 6.0, 7.0
+CAMPUS_EXTRA_DOORS = 3
 
 
 class Grid:
@@ -250,6 +256,96 @@ def make_office():
     return grid, origin
 
 
+# ---------------------------------------------------------------------------------------- campus
+
+def make_campus():
+    """4 x 3 rooms of 6 x 7 m (24 x 21 m outer), 0.1 m walls. Which neighbouring rooms share a
+    1 m doorway is a random spanning tree of the rooms (like the maze's cells) plus a few extra
+    doors; each doorway sits at a random place along its wall. Furniture: 1-3 blocks per room
+    against its walls, never in front of a doorway. The start (world (0, 0)) is the centre of the
+    lower-left room, facing +x."""
+    rng = random.Random(CAMPUS_SEED)
+    cols, rows, rw, rh = CAMPUS_COLS, CAMPUS_ROWS, CAMPUS_ROOM_W_M, CAMPUS_ROOM_H_M
+    wall, door = 0.10, 1.0
+    W, H = cols * rw, rows * rh
+    grid = Grid(W, H)
+    grid.border(wall)
+    passages = maze_tree(cols, rows, rng)
+    walls = sorted([frozenset(((c, r), (c + 1, r))) for c in range(cols - 1) for r in range(rows)] +
+                   [frozenset(((c, r), (c, r + 1))) for c in range(cols) for r in range(rows - 1)],
+                   key=sorted)
+    closed = [w for w in walls if w not in passages]
+    for w in rng.sample(closed, CAMPUS_EXTRA_DOORS):
+        passages.add(w)
+    doors = {}  # passage -> doorway centre along its wall (metres, local x or y)
+    for c in range(1, cols):  # vertical walls at x = c * rw
+        for r in range(rows):
+            x = c * rw - wall / 2
+            p = frozenset(((c - 1, r), (c, r)))
+            y0, y1 = r * rh, (r + 1) * rh
+            if p in passages:
+                d = round(rng.uniform(y0 + 1.2, y1 - 1.2) / RESOLUTION_M) * RESOLUTION_M
+                doors[p] = ('v', x, d)
+                grid.fill(x, y0, x + wall, d - door / 2)
+                grid.fill(x, d + door / 2, x + wall, y1)
+            else:
+                grid.fill(x, y0, x + wall, y1)
+    for r in range(1, rows):  # horizontal walls at y = r * rh
+        for c in range(cols):
+            y = r * rh - wall / 2
+            p = frozenset(((c, r - 1), (c, r)))
+            x0, x1 = c * rw, (c + 1) * rw
+            if p in passages:
+                d = round(rng.uniform(x0 + 1.2, x1 - 1.2) / RESOLUTION_M) * RESOLUTION_M
+                doors[p] = ('h', d, y)
+                grid.fill(x0, y, d - door / 2, y + wall)
+                grid.fill(d + door / 2, y, x1, y + wall)
+            else:
+                grid.fill(x0, y, x1, y + wall)
+
+    def near_door(x0, y0, x1, y1):
+        for kind, a, b in doors.values():
+            dx, dy = (a, b) if kind == 'h' else (a, b)
+            # A 2.2 m square centred on the doorway stays clear.
+            if x0 < dx + 1.1 and x1 > dx - 1.1 and y0 < dy + 1.1 and y1 > dy - 1.1:
+                return True
+        return False
+
+    for c in range(cols):
+        for r in range(rows):
+            x0, y0 = c * rw + wall, r * rh + wall  # room interior, roughly
+            x1, y1 = (c + 1) * rw - wall, (r + 1) * rh - wall
+            placed, tries = 0, 0
+            want = rng.randint(1, 3)
+            while placed < want and tries < 50:
+                tries += 1
+                long_m = round(rng.uniform(1.0, 2.5) / RESOLUTION_M) * RESOLUTION_M
+                deep_m = round(rng.uniform(0.4, 0.9) / RESOLUTION_M) * RESOLUTION_M
+                side = rng.randrange(4)
+                if side in (0, 1):  # against the south / north wall
+                    a = round(rng.uniform(x0 + 0.3, x1 - 0.3 - long_m) / RESOLUTION_M) * RESOLUTION_M
+                    box = ((a, y0, a + long_m, y0 + deep_m) if side == 0 else
+                           (a, y1 - deep_m, a + long_m, y1))
+                else:  # against the west / east wall
+                    a = round(rng.uniform(y0 + 0.3, y1 - 0.3 - long_m) / RESOLUTION_M) * RESOLUTION_M
+                    box = ((x0, a, x0 + deep_m, a + long_m) if side == 2 else
+                           (x1 - deep_m, a, x1, a + long_m))
+                centre_clear = (c, r) != (0, 0) or not (box[0] < rw / 2 + 1.0 and
+                                                        box[2] > rw / 2 - 1.0 and
+                                                        box[1] < rh / 2 + 1.0 and
+                                                        box[3] > rh / 2 - 1.0)
+                if near_door(*box) or not centre_clear:
+                    continue
+                grid.fill(*box)
+                placed += 1
+
+    origin = (-rw / 2, -rh / 2)
+    centres = [((c + 0.5) * rw + origin[0], (r + 0.5) * rh + origin[1])
+               for c in range(cols) for r in range(rows)]
+    check_world('campus', grid, origin, centres)
+    return grid, origin
+
+
 # ---------------------------------------------------------------------------------------- output
 
 def pgm_bytes(grid):
@@ -274,11 +370,14 @@ def build_all():
     maze, maze_origin, loops = make_maze()
     arena, arena_origin = make_arena()
     office, office_origin = make_office()
+    campus, campus_origin = make_campus()
     worlds = [
         ('maze', maze, maze_origin, '%d x %d cells of %.1f m, seed %d, %d extra openings (loops)'
          % (MAZE_COLS, MAZE_ROWS, MAZE_CELL_M, MAZE_SEED, loops)),
         ('arena', arena, arena_origin, 'empty 4 x 4 m room, 0.1 m walls, (0, 0) at its centre'),
         ('office', office, office_origin, '12 x 10 m floor: 6 rooms, 1.2 m corridor, 0.8 m doors'),
+        ('campus', campus, campus_origin, '%d x %d rooms of %.0f x %.0f m, seed %d, 1 m doors, '
+         'furniture' % (CAMPUS_COLS, CAMPUS_ROWS, CAMPUS_ROOM_W_M, CAMPUS_ROOM_H_M, CAMPUS_SEED)),
     ]
     files = {}
     for name, grid, origin, comment in worlds:
