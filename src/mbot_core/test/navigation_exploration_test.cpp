@@ -203,19 +203,33 @@ TEST(NavigationExplorer, GoalWithinReachedRadiusCountsAsReached) {
   EXPECT_FALSE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY));
 }
 
-TEST(NavigationExplorer, GoalGivenWithinReachedRadiusNeedsTheControllersFeedback) {
+TEST(NavigationExplorer, CandidatesWithinReachedRadiusComeLast) {
   ExplorerOptions o;
-  o.goal_reached_radius_m = 0.5;  // the first goal (0.2 m away) is given from within it
+  o.goal_reached_radius_m = 0.25;  // the left target is 0.2 m from the robot, the right 1.5 m
   FrontierExplorer ex{o};
   FakePlanner planner;
-  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  const ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_TRUE(s.new_goal) << s.message;
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kRightX, kTargetY)) << s.goal_x_m;
+}
+
+TEST(NavigationExplorer, GoalGivenWithinReachedRadiusNeedsTheControllersFeedback) {
+  ExplorerOptions o;
+  o.goal_reached_radius_m = 0.25;
+  FrontierExplorer ex{o};
+  FakePlanner planner;
+  // The left end is closed: the right target, 0.2 m away, is the only candidate.
+  const Pose2D near_right{2.15, 0.25, 0.0};
+  ExplorerStep s = ex.update(corridor("#"), near_right, GoalFeedback::kNone, 0.0, planner.fn());
   ASSERT_TRUE(s.new_goal);
-  s = ex.update(corridor(), kRobot, GoalFeedback::kActive, 0.5, planner.fn());
+  ASSERT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kRightX, kTargetY)) << s.goal_x_m;
+  s = ex.update(corridor("#"), near_right, GoalFeedback::kActive, 0.5, planner.fn());
   EXPECT_FALSE(s.new_goal) << s.message;
+  EXPECT_FALSE(s.stop);
   EXPECT_EQ(s.blacklisted, 0);
-  s = ex.update(corridor(), kRobot, GoalFeedback::kReached, 1.0, planner.fn());
-  EXPECT_TRUE(s.new_goal) << s.message;
+  s = ex.update(corridor("#"), near_right, GoalFeedback::kReached, 1.0, planner.fn());
   EXPECT_EQ(s.blacklisted, 1);
+  EXPECT_NE(s.message.find("reached"), std::string::npos) << s.message;
 }
 
 TEST(NavigationExplorer, GoalIsDroppedOnceItsFrontierIsSeen) {

@@ -283,6 +283,15 @@ std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
       return a.frontier->target_path_distance_m < b.frontier->target_path_distance_m;
     });
   }
+  if (options_.goal_reached_radius_m > 0.0) {
+    // Candidates within goal_reached_radius_m of the robot last: the robot has scanned from
+    // about there already, and such a goal is only reached by the controller's full stop.
+    // Still tried (no frontier is given up while it has a usable candidate).
+    const double r = options_.goal_reached_radius_m;
+    std::stable_partition(out.begin(), out.end(), [&](const Candidate& c) {
+      return std::hypot(c.x_m - robot.x, c.y_m - robot.y) > r;
+    });
+  }
   return out;
 }
 

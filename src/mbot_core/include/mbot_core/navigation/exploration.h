@@ -88,7 +88,8 @@ struct ExplorerOptions {
   bool resume_on_new_frontier = true;
   // Re-targeting while driving (0 = off for each):
   // A frontier goal counts as reached (visited, blacklisted) once the robot is within this of it,
-  // when it was given from farther away: the next goal follows without a stop at the point. >= 0.
+  // when it was given from farther away: the next goal follows without a stop at the point.
+  // Candidates within it of the robot are tried after all others. >= 0.
   double goal_reached_radius_m = 0.0;
   // A frontier goal is dropped (not blacklisted, like a vanished frontier) once at least this
   // fraction of the cells its frontier had when the goal was chosen are known and no longer
