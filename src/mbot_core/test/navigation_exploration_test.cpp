@@ -443,6 +443,33 @@ TEST(NavigationExplorer, ClosedSpaceWithoutReturnHomeIsDone) {
   EXPECT_EQ(planner.calls, 0);
 }
 
+TEST(NavigationExplorer, NoFrontierMustHoldForFinishConfirmS) {
+  ExplorerOptions o;
+  o.return_home = false;
+  o.finish_confirm_s = 1.0;
+  FrontierExplorer ex{o};
+  FakePlanner planner;
+  const Pose2D robot{0.55, 0.35, 0.0};
+  ExplorerStep s = ex.update(closedRoom(), robot, GoalFeedback::kNone, 0.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kExploring) << s.message;
+  EXPECT_NE(s.message.find("confirming"), std::string::npos) << s.message;
+  s = ex.update(closedRoom(), robot, GoalFeedback::kNone, 0.6, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kExploring) << s.message;
+  // A frontier shows up again: the wait starts over.
+  s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.8, planner.fn());
+  ASSERT_TRUE(s.new_goal) << s.message;
+  s = ex.update(closedRoom(), robot, GoalFeedback::kActive, 1.2, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kExploring) << s.message;
+  EXPECT_TRUE(s.stop);  // the goal's frontier is gone: the robot waits standing
+  s = ex.update(closedRoom(), robot, GoalFeedback::kNone, 2.1, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kExploring) << s.message;
+  s = ex.update(closedRoom(), robot, GoalFeedback::kNone, 2.2, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kDone) << s.message;
+  EXPECT_EQ(planner.calls, 1);
+  o.finish_confirm_s = -1.0;
+  EXPECT_NE(o.validate().find("finish_confirm_s"), std::string::npos);
+}
+
 TEST(NavigationExplorer, UnplannableHomeFails) {
   FrontierExplorer ex{ExplorerOptions{}};
   FakePlanner planner;

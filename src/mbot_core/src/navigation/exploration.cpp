@@ -58,6 +58,9 @@ std::string ExplorerOptions::validate(const std::string& prefix) const {
   if (order != FrontierOrder::kNearestCentroid && order != FrontierOrder::kShortestPath) {
     out << prefix << "order: unknown frontier order " << static_cast<int>(order) << "\n";
   }
+  if (!(std::isfinite(finish_confirm_s) && finish_confirm_s >= 0.0)) {
+    out << prefix << "finish_confirm_s: must be >= 0, got " << finish_confirm_s << "\n";
+  }
   if (!(std::isfinite(goal_reached_radius_m) && goal_reached_radius_m >= 0.0)) {
     out << prefix << "goal_reached_radius_m: must be >= 0, got " << goal_reached_radius_m << "\n";
   }
@@ -131,6 +134,7 @@ void FrontierExplorer::reset() {
   state_ = ExplorerState::kWaitingForMap;
   goal_.reset();
   home_goals_ = 0;
+  no_frontier_since_s_.reset();
   blacklist_.clear();
   if (!home_explicit_) home_.reset();
 }
@@ -441,8 +445,23 @@ void FrontierExplorer::stepExploring(const common::OccupancyMap& map, const geom
     goal_.reset();
   }
 
-  if (!chooseFrontier(map, robot, navigable, step->frontiers, now_s, plan, step)) {
-    finishExploring(now_s, plan, step);
+  if (chooseFrontier(map, robot, navigable, step->frontiers, now_s, plan, step)) {
+    no_frontier_since_s_.reset();
+  } else {
+    if (!no_frontier_since_s_ || now_s < *no_frontier_since_s_) no_frontier_since_s_ = now_s;
+    const double waited = now_s - *no_frontier_since_s_;
+    if (waited >= options_.finish_confirm_s) {
+      no_frontier_since_s_.reset();
+      finishExploring(now_s, plan, step);
+    } else {
+      std::ostringstream msg;
+      msg.precision(2);
+      msg << step->message << "no frontier left for " << waited << " s, confirming for "
+          << options_.finish_confirm_s << " s";
+      step->message = msg.str();
+      if (goal_) step->stop = true;
+      goal_.reset();
+    }
   }
   if (dropped && !step->new_goal) step->stop = true;
   step->message = why + step->message;

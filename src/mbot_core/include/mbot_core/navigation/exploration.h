@@ -32,7 +32,8 @@
 //     The first candidate whose plan() succeeds becomes the goal (new_goal). A candidate whose
 //     plan fails is blacklisted (unless the failure is marked transient: then the round ends
 //     and is retried on the next update, nothing blacklisted). If every candidate failed, or
-//     there was none, exploration is over:
+//     there was none, and that has held for finish_confirm_s (the robot stops meanwhile),
+//     exploration is over:
 //       return_home: plan() home; ok -> kReturningHome with new_goal = home (with its heading);
 //                    non-transient failure -> kFailed (stop); transient -> retried next update.
 //       else:        kDone (stop).
@@ -97,6 +98,10 @@ struct ExplorerOptions {
   // frontier before the robot got there. In [0, 1].
   double goal_frontier_seen_fraction = 0.0;
   FrontierOrder order = FrontierOrder::kNearestCentroid;
+  // "No frontier left" must hold this long (s, >= 0; 0 = at once) before exploration finishes:
+  // a map update can briefly seal the explored space off from its frontiers (a scan marking a
+  // doorway's cells occupied), and the next scans open it again. Meanwhile the robot stops.
+  double finish_confirm_s = 0.0;
 
   // "" when valid, else one "<prefix><field>: reason" line per bad field.
   std::string validate(const std::string& prefix = "") const;
@@ -223,7 +228,8 @@ class FrontierExplorer {
   std::optional<geometry::Pose2D> home_;
   bool home_explicit_ = false;
   std::optional<Goal> goal_;
-  int home_goals_ = 0;  // home goals given since exploration last finished
+  int home_goals_ = 0;                         // home goals given since exploration last finished
+  std::optional<double> no_frontier_since_s_;  // first update without a candidate, while exploring
   std::vector<BlacklistedGoal> blacklist_;
 };
 
