@@ -22,4 +22,5 @@ goal_reached_radius_m: 0.0        # a frontier goal this close counts as reached
 goal_frontier_seen_fraction: 0.0  # drop a goal once this fraction of its frontier's cells is seen
 frontier_order: nearest_centroid  # or shortest_path (the detector's path distance to the target)
 finish_confirm_s: 0.0             # "no frontier left" must hold this long before going home
+plan_candidates: 1                # plan this many candidates, take the shortest plan
 tf_max_future_s: 1.0         # tf stamped further ahead of now is dropped (tf_guard.h)

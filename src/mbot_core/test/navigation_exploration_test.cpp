@@ -269,6 +269,35 @@ TEST(NavigationExplorer, GoalIsDroppedOnceItsFrontierIsSeen) {
   EXPECT_FALSE(s.new_goal) << s.message;
 }
 
+TEST(NavigationExplorer, PlanCandidatesTakesTheShortestPlan) {
+  // The left frontier is nearer by centroid but 10 m away by path (behind a wall, say).
+  int calls = 0;
+  const PlanFunction plan = [&calls](double x, double y) {
+    ++calls;
+    PlanCheck c;
+    c.ok = true;
+    c.length_m = x < 1.0 ? 10.0 : std::hypot(x - kRobot.x, y - kRobot.y);
+    return c;
+  };
+  for (const int k : {1, 2, 5}) {
+    SCOPED_TRACE("plan_candidates " + std::to_string(k));
+    ExplorerOptions o;
+    o.plan_candidates = k;
+    FrontierExplorer ex{o};
+    calls = 0;
+    const ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, plan);
+    ASSERT_TRUE(s.new_goal) << s.message;
+    EXPECT_EQ(calls, k == 1 ? 1 : 2);  // two frontiers, one candidate each
+    EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, k == 1 ? kLeftX : kRightX, kTargetY))
+        << s.goal_x_m;
+    EXPECT_DOUBLE_EQ(s.goal_plan_length_m, k == 1 ? 10.0 : kRightX - kRobot.x);
+    EXPECT_EQ(s.blacklisted, 0);
+  }
+  ExplorerOptions o;
+  o.plan_candidates = 0;
+  EXPECT_NE(o.validate().find("plan_candidates"), std::string::npos);
+}
+
 TEST(NavigationExplorer, UnplannableFrontierIsBlacklistedAndTheNextOneTried) {
   FrontierExplorer ex{ExplorerOptions{}};
   FakePlanner planner;

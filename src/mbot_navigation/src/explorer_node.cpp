@@ -40,6 +40,7 @@ bool loadExplorerOptions(const ros::NodeHandle& pnh, ExplorerNodeOptions* o, std
   p.readInRange("goal_reached_radius_m", &e.goal_reached_radius_m, 0.0, 10.0);
   p.readInRange("goal_frontier_seen_fraction", &e.goal_frontier_seen_fraction, 0.0, 1.0);
   p.readInRange("finish_confirm_s", &e.finish_confirm_s, 0.0, 60.0);
+  p.readInRange("plan_candidates", &e.plan_candidates, 1, 100);
   std::string order = nav::toString(e.order);
   p.readNonEmpty("frontier_order", &order);
   if (!nav::parseFrontierOrder(order, &e.order)) {

@@ -46,6 +46,9 @@ std::string ExplorerOptions::validate(const std::string& prefix) const {
   if (!(std::isfinite(blacklist_radius_m) && blacklist_radius_m >= 0.0)) {
     out << prefix << "blacklist_radius_m: must be >= 0, got " << blacklist_radius_m << "\n";
   }
+  if (plan_candidates < 1) {
+    out << prefix << "plan_candidates: must be >= 1, got " << plan_candidates << "\n";
+  }
   if (max_plan_attempts < 1) {
     out << prefix << "max_plan_attempts: must be >= 1, got " << max_plan_attempts << "\n";
   }
@@ -307,47 +310,77 @@ bool FrontierExplorer::chooseFrontier(const common::OccupancyMap& map,
   step->message.clear();
   int tried = 0;
   std::ostringstream failures;
-  while (true) {
+  // Plannable candidates so far (the first plan_candidates of them are compared by plan length).
+  struct Planned {
+    Candidate c;
+    PlanCheck check;
+  };
+  std::vector<Planned> planned;
+  auto wasPlanned = [&](const Candidate& c) {
+    return std::any_of(planned.begin(), planned.end(), [&](const Planned& p) {
+      return std::hypot(p.c.x_m - c.x_m, p.c.y_m - c.y_m) < 1e-9;
+    });
+  };
+  auto commit = [&](const Planned& p) {
+    const Candidate& c = p.c;
+    goal_ = Goal{
+        c.x_m, c.y_m, now_s, p.check.length_m, false, std::hypot(c.x_m - robot.x, c.y_m - robot.y),
+        {}};
+    goal_->frontier_cells.reserve(c.frontier->cells.size());
+    for (const GridCell& cell : c.frontier->cells) {
+      goal_->frontier_cells.push_back(cellCenter(map, cell));
+    }
+    step->new_goal = true;
+    std::ostringstream msg;
+    msg << "new frontier goal " << point(c.x_m, c.y_m)
+        << (c.middle ? " (middle of frontier of " : " (frontier of ") << c.frontier->length_m
+        << " m, centroid " << c.frontier->centroid_distance_m << " m away, plan "
+        << p.check.length_m << " m)";
+    if (planned.size() > 1) msg << ", shortest plan of " << planned.size();
+    const int unplannable = tried - static_cast<int>(planned.size());
+    if (unplannable > 0) msg << " after " << unplannable << " unplannable: " << failures.str();
+    step->message = msg.str();
+  };
+  auto best = [&]() -> const Planned& {
+    return *std::min_element(
+        planned.begin(), planned.end(),
+        [](const Planned& a, const Planned& b) { return a.check.length_m < b.check.length_m; });
+  };
+  while (static_cast<int>(planned.size()) < options_.plan_candidates) {
     // Recomputed after every failure: a blacklisted target may uncover its frontier's fallback.
     const std::vector<Candidate> todo = candidates(map, robot, navigable, result);
-    if (todo.empty()) break;
+    const auto next =
+        std::find_if(todo.begin(), todo.end(), [&](const Candidate& c) { return !wasPlanned(c); });
+    if (next == todo.end()) break;
     if (tried >= options_.max_plan_attempts) {
+      if (!planned.empty()) break;
       std::ostringstream msg;
       msg << "no frontier planned this round (" << tried
           << " tried and blacklisted: " << failures.str() << ")";
       step->message = msg.str();
       return true;
     }
-    const Candidate& c = todo.front();
+    const Candidate c = *next;
     ++tried;
     ++step->plan_attempts;
     const PlanCheck check =
         plan ? plan(c.x_m, c.y_m) : PlanCheck{false, 0.0, "no plan function", true};
     if (check.ok) {
-      goal_ = Goal{
-          c.x_m, c.y_m, now_s, check.length_m, false, std::hypot(c.x_m - robot.x, c.y_m - robot.y),
-          {}};
-      goal_->frontier_cells.reserve(c.frontier->cells.size());
-      for (const GridCell& cell : c.frontier->cells) {
-        goal_->frontier_cells.push_back(cellCenter(map, cell));
-      }
-      step->new_goal = true;
-      std::ostringstream msg;
-      msg << "new frontier goal " << point(c.x_m, c.y_m)
-          << (c.middle ? " (middle of frontier of " : " (frontier of ") << c.frontier->length_m
-          << " m, centroid " << c.frontier->centroid_distance_m << " m away, plan "
-          << check.length_m << " m)";
-      if (tried > 1) msg << " after " << tried - 1 << " unplannable: " << failures.str();
-      step->message = msg.str();
-      return true;
+      planned.push_back(Planned{c, check});
+      continue;
     }
     if (check.transient) {
+      if (!planned.empty()) break;
       step->message = "plan to frontier target " + point(c.x_m, c.y_m) +
                       " failed (transient, retried next update): " + check.message;
       return true;
     }
     blacklist_.push_back(BlacklistedGoal{c.x_m, c.y_m, "plan failed: " + check.message});
     failures << (tried > 1 ? "; " : "") << point(c.x_m, c.y_m) << " " << check.message;
+  }
+  if (!planned.empty()) {
+    commit(best());
+    return true;
   }
   if (tried > 0) {
     step->message = "all " + std::to_string(tried) +

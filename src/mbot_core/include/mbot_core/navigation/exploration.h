@@ -102,6 +102,10 @@ struct ExplorerOptions {
   // a map update can briefly seal the explored space off from its frontiers (a scan marking a
   // doorway's cells occupied), and the next scans open it again. Meanwhile the robot stops.
   double finish_confirm_s = 0.0;
+  // The first this many plannable candidates (in trial order) are planned and the one with the
+  // shortest plan becomes the goal (1 = the first plannable one; >= 1). The straight-line order
+  // does not see walls: a frontier behind one is near by centroid and far by path.
+  int plan_candidates = 1;
 
   // "" when valid, else one "<prefix><field>: reason" line per bad field.
   std::string validate(const std::string& prefix = "") const;
