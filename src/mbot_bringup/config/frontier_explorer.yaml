@@ -18,9 +18,9 @@ return_home: true
 home_tolerance_m: 0.05
 resume_on_new_frontier: true
 # Re-targeting while driving (mbot_core navigation/exploration.h; 0 = off):
-goal_reached_radius_m: 0.0        # a frontier goal this close counts as reached: no stop there
-goal_frontier_seen_fraction: 0.0  # drop a goal once this fraction of its frontier's cells is seen
+goal_reached_radius_m: 0.2        # a frontier goal this close counts as reached: no stop there
+goal_frontier_seen_fraction: 1.0  # drop a goal once this fraction of its frontier's cells is seen
 frontier_order: nearest_centroid  # or shortest_path (the detector's path distance to the target)
-finish_confirm_s: 0.0             # "no frontier left" must hold this long before going home
+finish_confirm_s: 1.0             # "no frontier left" must hold this long before going home
 plan_candidates: 1                # plan this many candidates, take the shortest plan
 tf_max_future_s: 1.0         # tf stamped further ahead of now is dropped (tf_guard.h)

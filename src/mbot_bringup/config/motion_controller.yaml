@@ -33,7 +33,10 @@ lateral_integral_gain: 30.0   # 1/m^3; removes the offset of a curvature bias (<
 max_integral_curvature: 0.5   # rad/m
 corner_tolerance_m: 0.01  # a sharp corner is reached this close to it (then: turn in place)
 align_tolerance_rad: 0.05  # turning in place ends when heading this close to the look-ahead point
-corner_stop_rad: 0.87   # pursuit: stop and turn in place at corners sharper than this, round the rest
+# Pursuit: stop and turn in place at corners sharper than this, round the rest within the
+# lookahead (curvature-limited speed). 1.75 rad (100 deg) rounds the planner's right angles:
+# maze exploration (explore_benchmark.py, seeds 1-3) 59.1 -> 49.6 s to done, 0 collisions.
+corner_stop_rad: 1.75
 tf_max_future_s: 1.0    # tf stamped further ahead of now is dropped (tf_guard.h); < tf2's 10 s cache
 # Localization health (mbot_core/navigation/localization_health.h): stop with status
 # localization_lost while the map pose is not to be trusted. The same keys are in

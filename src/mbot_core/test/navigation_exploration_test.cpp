@@ -193,14 +193,38 @@ TEST(NavigationExplorer, GoalWithinReachedRadiusCountsAsReached) {
   s = ex.update(corridor(), Pose2D{0.82, 0.25, 0.0}, GoalFeedback::kActive, 0.5, planner.fn());
   EXPECT_FALSE(s.new_goal) << s.message;
   EXPECT_EQ(s.blacklisted, 0);
-  // 0.1 m away: reached without the controller's feedback, blacklisted, the next goal follows
-  // at once (no stop).
+  // 0.1 m away: dropped without the controller's feedback and not blacklisted (its frontier is
+  // still there); the next goal follows at once (no stop). The left target is now at the
+  // robot: the left frontier's middle is chosen.
   s = ex.update(corridor(), Pose2D{0.75, 0.25, 0.0}, GoalFeedback::kActive, 1.0, planner.fn());
   EXPECT_TRUE(s.new_goal) << s.message;
   EXPECT_FALSE(s.stop);
-  EXPECT_EQ(s.blacklisted, 1);
+  EXPECT_EQ(s.blacklisted, 0);
   EXPECT_NE(s.message.find("goal_reached_radius_m"), std::string::npos) << s.message;
   EXPECT_FALSE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY));
+}
+
+TEST(NavigationExplorer, AGoalIsDroppedByReachedRadiusOnlyOnce) {
+  ExplorerOptions o;
+  o.goal_reached_radius_m = 0.2;
+  FrontierExplorer ex{o};
+  FakePlanner planner;
+  ExplorerStep s = ex.update(corridor("#"), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kRightX, kTargetY)) << s.goal_x_m;
+  const Pose2D near_right{2.2, 0.25, 0.0};
+  s = ex.update(corridor("#"), near_right, GoalFeedback::kActive, 1.0, planner.fn());
+  ASSERT_TRUE(s.new_goal) << s.message;  // dropped near (2.35, 0.25); the middle is next
+  EXPECT_FALSE(nearPoint(s.goal_x_m, s.goal_y_m, kRightX, kTargetY));
+  // That goal fails; back at the start the right target is chosen again...
+  s = ex.update(corridor("#"), kRobot, GoalFeedback::kFailed, 2.0, planner.fn());
+  ASSERT_TRUE(s.new_goal) << s.message;
+  ASSERT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kRightX, kTargetY)) << s.goal_x_m;
+  // ... and is not dropped near it a second time: it takes the controller's kReached.
+  s = ex.update(corridor("#"), near_right, GoalFeedback::kActive, 3.0, planner.fn());
+  EXPECT_FALSE(s.new_goal) << s.message;
+  EXPECT_EQ(s.blacklisted, 1);
+  s = ex.update(corridor("#"), near_right, GoalFeedback::kReached, 4.0, planner.fn());
+  EXPECT_EQ(s.blacklisted, 2);
 }
 
 TEST(NavigationExplorer, CandidatesWithinReachedRadiusComeLast) {
@@ -684,7 +708,8 @@ struct ClosedLoopResult {
 };
 
 // Explores the maze from `home` (the start pose) until done/failed or 1200 s simulated.
-ClosedLoopResult exploreMaze(const Pose2D& home, const ExplorerOptions& explorer_options = {}) {
+ClosedLoopResult exploreMaze(const Pose2D& home, const ExplorerOptions& explorer_options = {},
+                             double corner_stop_rad = MotionControllerOptions{}.corner_stop_rad) {
   const sim::World world(makeMaze());
 
   common::LogOddsGridOptions grid_options;
@@ -728,6 +753,7 @@ ClosedLoopResult exploreMaze(const Pose2D& home, const ExplorerOptions& explorer
 
   MotionControllerOptions controller_options;
   controller_options.waypoint_tolerance_m = 0.05;
+  controller_options.corner_stop_rad = corner_stop_rad;
   MotionController controller(controller_options);
 
   Pose2D pose = home;
@@ -894,22 +920,16 @@ TEST(NavigationExplorerClosedLoop, ExploresAMazeAndReturnsHome) {
   }
 }
 
-// The same with re-targeting while driving (the shipped frontier_explorer.yaml values): as
-// complete and as safe.
+// The same with the shipped frontier_explorer.yaml / motion_controller.yaml choices of issue 14
+// (re-targeting while driving, corners up to 100 degrees rounded): as complete and as safe.
 TEST(NavigationExplorerClosedLoop, ExploresAMazeWithRetargeting) {
   ExplorerOptions options;
   options.goal_reached_radius_m = 0.2;
-  options.goal_frontier_seen_fraction = 0.8;
-  if (const char* order = std::getenv("MBOT_EXPLORE_ORDER")) {
-    ASSERT_TRUE(parseFrontierOrder(order, &options.order)) << order;
-  }
-  if (const char* f = std::getenv("MBOT_EXPLORE_SEEN"))
-    options.goal_frontier_seen_fraction = std::atof(f);
-  if (const char* f = std::getenv("MBOT_EXPLORE_REACHED"))
-    options.goal_reached_radius_m = std::atof(f);
+  options.goal_frontier_seen_fraction = 1.0;
+  options.finish_confirm_s = 1.0;
   for (const Pose2D& home : {Pose2D{0.35, 0.5, 0.0}, Pose2D{3.6, 1.5, 2.0}}) {
     SCOPED_TRACE("start (" + std::to_string(home.x) + ", " + std::to_string(home.y) + ")");
-    const ClosedLoopResult r = exploreMaze(home, options);
+    const ClosedLoopResult r = exploreMaze(home, options, 1.75);
     EXPECT_EQ(r.state, ExplorerState::kDone) << r.last_message;
     EXPECT_GE(r.coverage, 0.95);
     EXPECT_EQ(r.collisions, 0);

@@ -138,6 +138,7 @@ void FrontierExplorer::reset() {
   goal_.reset();
   home_goals_ = 0;
   no_frontier_since_s_.reset();
+  near_reached_.clear();
   blacklist_.clear();
   if (!home_explicit_) home_.reset();
 }
@@ -147,6 +148,12 @@ bool FrontierExplorer::isBlacklisted(double x_m, double y_m) const {
   return std::any_of(blacklist_.begin(), blacklist_.end(), [&](const BlacklistedGoal& b) {
     return std::hypot(b.x_m - x_m, b.y_m - y_m) <= r;
   });
+}
+
+bool FrontierExplorer::nearNearReached(double x_m, double y_m) const {
+  const double r = options_.blacklist_radius_m;
+  return std::any_of(near_reached_.begin(), near_reached_.end(),
+                     [&](const WorldPoint& p) { return std::hypot(p.x - x_m, p.y - y_m) <= r; });
 }
 
 void FrontierExplorer::addToBlacklist(const Goal& goal, const std::string& reason) {
@@ -459,9 +466,13 @@ void FrontierExplorer::stepExploring(const common::OccupancyMap& map, const geom
       dropped = true;
     } else if (options_.goal_reached_radius_m > 0.0 &&
                goal_->start_distance_m > options_.goal_reached_radius_m &&
+               !nearNearReached(goal_->x_m, goal_->y_m) &&
                std::hypot(robot.x - goal_->x_m, robot.y - goal_->y_m) <=
                    options_.goal_reached_radius_m) {
-      addToBlacklist(*goal_, "reached");
+      // Not blacklisted: the robot stopped short of the point, so a frontier still there may
+      // not have been seen yet. It is tried again after the others (candidates()); given from
+      // within the radius, it takes the controller's full stop, as a goal without the option.
+      near_reached_.push_back(WorldPoint{goal_->x_m, goal_->y_m});
       why = "goal " + at + " reached (within goal_reached_radius_m); ";
       dropped = true;
     } else if (options_.goal_frontier_seen_fraction > 0.0 &&

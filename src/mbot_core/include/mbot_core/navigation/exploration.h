@@ -11,7 +11,8 @@
 //         there, is not chosen again and again);
 //       - feedback kFailed, or goal_timeout_s elapsed since it was given: blacklisted;
 //       - goal_reached_radius_m > 0, the robot is within it of the goal and the goal was given
-//         from farther: reached as above (the next goal is chosen while the robot still drives);
+//         from farther: dropped, not blacklisted (the next goal is chosen while the robot still
+//         drives; a frontier still there is tried again, after the others);
 //       - goal_frontier_seen_fraction > 0 and at least that fraction of the cells the goal's
 //         frontier had when chosen are no longer frontier cells: dropped (not blacklisted);
 //       - its frontier vanished: no cell of any detected frontier lies within
@@ -88,9 +89,10 @@ struct ExplorerOptions {
   // While returning home, resume exploring when a usable frontier candidate appears.
   bool resume_on_new_frontier = true;
   // Re-targeting while driving (0 = off for each):
-  // A frontier goal counts as reached (visited, blacklisted) once the robot is within this of it,
-  // when it was given from farther away: the next goal follows without a stop at the point.
-  // Candidates within it of the robot are tried after all others. >= 0.
+  // A frontier goal is dropped (not blacklisted) once the robot is within this of it, when it
+  // was given from farther away: the next goal follows without a stop at the point. Candidates
+  // within it of the robot are tried after all others; such a goal, and one near a goal dropped
+  // this way before, needs the controller's kReached (and is then blacklisted as usual). >= 0.
   double goal_reached_radius_m = 0.0;
   // A frontier goal is dropped (not blacklisted, like a vanished frontier) once at least this
   // fraction of the cells its frontier had when the goal was chosen are known and no longer
@@ -199,6 +201,8 @@ class FrontierExplorer {
   };
 
   bool isBlacklisted(double x_m, double y_m) const;
+  // Within blacklist_radius_m of a goal dropped by goal_reached_radius_m before.
+  bool nearNearReached(double x_m, double y_m) const;
   // Not blacklisted and not where the robot already is.
   bool usable(double x_m, double y_m, const common::OccupancyMap& map,
               const geometry::Pose2D& robot) const;
@@ -234,6 +238,10 @@ class FrontierExplorer {
   std::optional<Goal> goal_;
   int home_goals_ = 0;                         // home goals given since exploration last finished
   std::optional<double> no_frontier_since_s_;  // first update without a candidate, while exploring
+  // Goals dropped by goal_reached_radius_m. A goal within blacklist_radius_m of one of them is
+  // not dropped that way again: it takes the controller's kReached (no endless back and forth
+  // between two frontiers the robot never quite reaches).
+  std::vector<WorldPoint> near_reached_;
   std::vector<BlacklistedGoal> blacklist_;
 };
 
