@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Exploration of the maze (explore.test): waits for mission_report's summary and checks it:
-explored to the end (frontier_explorer done), at least 95 % of the reachable free space known,
+explored to the end (frontier_explorer done), at least 99 % of the reachable free space known,
 no collision, the robot back within 0.05 m of its start, the map saved as PGM + YAML and the PNG
 drawn, the map's walls where the world's are (wall precision >= 0.98, no free cell outside the
 world). Prints the summary."""
@@ -20,7 +20,7 @@ class ExploreTest(unittest.TestCase):
         r = json.loads(msg.data)
         print('exploration summary: %s' % json.dumps(r, sort_keys=True))
         self.assertEqual(r['outcome'], 'done', r.get('message'))
-        self.assertGreaterEqual(r['reachable_known_fraction'], 0.95)
+        self.assertGreaterEqual(r['reachable_known_fraction'], 0.99)
         self.assertEqual(r['collisions'], 0)
         self.assertLess(r['home_error_m'], 0.05)
         self.assertLess(r['final_pose_error_m'], 0.05)
