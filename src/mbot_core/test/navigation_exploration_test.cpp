@@ -798,6 +798,9 @@ ClosedLoopResult exploreMaze(const Pose2D& home, const ExplorerOptions& explorer
          planning::simplifyPath(result.cells, dgrid, simplify_options)) {
       last_path.waypoints.push_back(Waypoint{p.x_m, p.y_m});
     }
+    // The goal itself, not its cell's centre (as astar_planner ends its paths): home is
+    // returned to within the controller's tolerance, not that plus half a cell.
+    if (!last_path.waypoints.empty()) last_path.waypoints.back() = Waypoint{x, y};
     check.ok = true;
     check.length_m = result.length_m;
     return check;

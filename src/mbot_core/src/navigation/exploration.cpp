@@ -301,9 +301,11 @@ std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
     // Candidates within goal_reached_radius_m of the robot last: the robot has scanned from
     // about there already, and such a goal is only reached by the controller's full stop.
     // Still tried (no frontier is given up while it has a usable candidate).
+    // So are those near a goal dropped by the radius before: skipped while there is anything
+    // else (as if blacklisted), never given up.
     const double r = options_.goal_reached_radius_m;
     std::stable_partition(out.begin(), out.end(), [&](const Candidate& c) {
-      return std::hypot(c.x_m - robot.x, c.y_m - robot.y) > r;
+      return std::hypot(c.x_m - robot.x, c.y_m - robot.y) > r && !nearNearReached(c.x_m, c.y_m);
     });
   }
   return out;
