@@ -18,7 +18,10 @@ return_home: true
 home_tolerance_m: 0.05
 resume_on_new_frontier: true
 # Re-targeting while driving (mbot_core navigation/exploration.h; 0 = off):
-goal_reached_radius_m: 0.2        # a frontier goal this close counts as reached: no stop there
+# goal_reached_radius_m 0.2 (drop a goal this close, no stop there): maze 94 -> 55 s to done but
+# office seed 1 still exploring at 517 s (before: done at 386 s; it leaves frontiers behind and
+# comes back): off.
+goal_reached_radius_m: 0.0
 goal_frontier_seen_fraction: 1.0  # drop a goal once this fraction of its frontier's cells is seen
 frontier_order: nearest_centroid  # or shortest_path (the detector's path distance to the target)
 finish_confirm_s: 1.0             # "no frontier left" must hold this long before going home

@@ -923,8 +923,8 @@ TEST(NavigationExplorerClosedLoop, ExploresAMazeAndReturnsHome) {
   }
 }
 
-// The same with the shipped frontier_explorer.yaml / motion_controller.yaml choices of issue 14
-// (re-targeting while driving, corners up to 100 degrees rounded): as complete and as safe.
+// The same with issue 14's re-targeting while driving on (goal_reached_radius_m too, which the
+// shipped frontier_explorer.yaml leaves off): as complete and as safe.
 TEST(NavigationExplorerClosedLoop, ExploresAMazeWithRetargeting) {
   ExplorerOptions options;
   options.goal_reached_radius_m = 0.2;
