@@ -17,4 +17,13 @@ goal_timeout_s: 60.0
 return_home: true
 home_tolerance_m: 0.05
 resume_on_new_frontier: true
+# Re-targeting while driving (mbot_core navigation/exploration.h; 0 = off):
+# goal_reached_radius_m 0.2 (drop a goal this close, no stop there): maze 94 -> 55 s to done but
+# office seed 1 still exploring at 517 s (before: done at 386 s; it leaves frontiers behind and
+# comes back): off.
+goal_reached_radius_m: 0.0
+goal_frontier_seen_fraction: 1.0  # drop a goal once this fraction of its frontier's cells is seen
+frontier_order: nearest_centroid  # or shortest_path (the detector's path distance to the target)
+finish_confirm_s: 1.0             # "no frontier left" must hold this long before going home
+plan_candidates: 1                # plan this many candidates, take the shortest plan
 tf_max_future_s: 1.0         # tf stamped further ahead of now is dropped (tf_guard.h)

@@ -46,6 +46,9 @@ std::string ExplorerOptions::validate(const std::string& prefix) const {
   if (!(std::isfinite(blacklist_radius_m) && blacklist_radius_m >= 0.0)) {
     out << prefix << "blacklist_radius_m: must be >= 0, got " << blacklist_radius_m << "\n";
   }
+  if (plan_candidates < 1) {
+    out << prefix << "plan_candidates: must be >= 1, got " << plan_candidates << "\n";
+  }
   if (max_plan_attempts < 1) {
     out << prefix << "max_plan_attempts: must be >= 1, got " << max_plan_attempts << "\n";
   }
@@ -54,6 +57,20 @@ std::string ExplorerOptions::validate(const std::string& prefix) const {
   }
   if (!(std::isfinite(home_tolerance_m) && home_tolerance_m >= 0.0)) {
     out << prefix << "home_tolerance_m: must be >= 0, got " << home_tolerance_m << "\n";
+  }
+  if (order != FrontierOrder::kNearestCentroid && order != FrontierOrder::kShortestPath) {
+    out << prefix << "order: unknown frontier order " << static_cast<int>(order) << "\n";
+  }
+  if (!(std::isfinite(finish_confirm_s) && finish_confirm_s >= 0.0)) {
+    out << prefix << "finish_confirm_s: must be >= 0, got " << finish_confirm_s << "\n";
+  }
+  if (!(std::isfinite(goal_reached_radius_m) && goal_reached_radius_m >= 0.0)) {
+    out << prefix << "goal_reached_radius_m: must be >= 0, got " << goal_reached_radius_m << "\n";
+  }
+  if (!(std::isfinite(goal_frontier_seen_fraction) && goal_frontier_seen_fraction >= 0.0 &&
+        goal_frontier_seen_fraction <= 1.0)) {
+    out << prefix << "goal_frontier_seen_fraction: must be in [0, 1], got "
+        << goal_frontier_seen_fraction << "\n";
   }
   return out.str();
 }
@@ -72,6 +89,26 @@ const char* toString(ExplorerState state) {
       return "failed";
   }
   return "unknown";
+}
+
+const char* toString(FrontierOrder order) {
+  switch (order) {
+    case FrontierOrder::kNearestCentroid:
+      return "nearest_centroid";
+    case FrontierOrder::kShortestPath:
+      return "shortest_path";
+  }
+  return "unknown";
+}
+
+bool parseFrontierOrder(const std::string& text, FrontierOrder* order) {
+  for (const FrontierOrder o : {FrontierOrder::kNearestCentroid, FrontierOrder::kShortestPath}) {
+    if (text == toString(o)) {
+      *order = o;
+      return true;
+    }
+  }
+  return false;
 }
 
 const char* toString(GoalFeedback feedback) {
@@ -100,6 +137,8 @@ void FrontierExplorer::reset() {
   state_ = ExplorerState::kWaitingForMap;
   goal_.reset();
   home_goals_ = 0;
+  no_frontier_since_s_.reset();
+  near_reached_.clear();
   blacklist_.clear();
   if (!home_explicit_) home_.reset();
 }
@@ -109,6 +148,12 @@ bool FrontierExplorer::isBlacklisted(double x_m, double y_m) const {
   return std::any_of(blacklist_.begin(), blacklist_.end(), [&](const BlacklistedGoal& b) {
     return std::hypot(b.x_m - x_m, b.y_m - y_m) <= r;
   });
+}
+
+bool FrontierExplorer::nearNearReached(double x_m, double y_m) const {
+  const double r = options_.blacklist_radius_m;
+  return std::any_of(near_reached_.begin(), near_reached_.end(),
+                     [&](const WorldPoint& p) { return std::hypot(p.x - x_m, p.y - y_m) <= r; });
 }
 
 void FrontierExplorer::addToBlacklist(const Goal& goal, const std::string& reason) {
@@ -129,6 +174,34 @@ bool FrontierExplorer::goalServesFrontier(const common::OccupancyMap& map,
     }
   }
   return false;
+}
+
+double FrontierExplorer::goalFrontierSeenFraction(const common::OccupancyMap& map) const {
+  if (!goal_ || goal_->frontier_cells.empty()) return 0.0;
+  const int max_free = options_.frontier.max_free_value;
+  auto isFree = [&](int col, int row) {
+    const int v = map.at(col, row);
+    return v >= 0 && v <= max_free;
+  };
+  // Stored as world points: the map may have grown or moved since.
+  int seen = 0;
+  for (const WorldPoint& p : goal_->frontier_cells) {
+    const GridCell c = worldToCell(map, p.x, p.y);
+    // Unknown (again, or off the map) is not seen; known and not a frontier cell is.
+    if (map.at(c.col, c.row) == common::kUnknownCell) continue;
+    bool frontier = false;
+    if (isFree(c.col, c.row)) {
+      const int dc[4] = {1, -1, 0, 0};
+      const int dr[4] = {0, 0, 1, -1};
+      for (int k = 0; k < 4 && !frontier; ++k) {
+        const int nc = c.col + dc[k];
+        const int nr = c.row + dr[k];
+        frontier = map.inBounds(nc, nr) && map.at(nc, nr) == common::kUnknownCell;
+      }
+    }
+    if (!frontier) ++seen;
+  }
+  return static_cast<double>(seen) / static_cast<double>(goal_->frontier_cells.size());
 }
 
 void FrontierExplorer::fillGoal(ExplorerStep* step) const {
@@ -218,6 +291,23 @@ std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
     }
     if (std::isfinite(best)) out.push_back(Candidate{target.x, target.y, &f, true});
   }
+  if (options_.order == FrontierOrder::kShortestPath) {
+    // The detector's path distance to the frontier's target (the fallback's frontier too).
+    std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
+      return a.frontier->target_path_distance_m < b.frontier->target_path_distance_m;
+    });
+  }
+  if (options_.goal_reached_radius_m > 0.0) {
+    // Candidates within goal_reached_radius_m of the robot last: the robot has scanned from
+    // about there already, and such a goal is only reached by the controller's full stop.
+    // Still tried (no frontier is given up while it has a usable candidate).
+    // So are those near a goal dropped by the radius before: skipped while there is anything
+    // else (as if blacklisted), never given up.
+    const double r = options_.goal_reached_radius_m;
+    std::stable_partition(out.begin(), out.end(), [&](const Candidate& c) {
+      return std::hypot(c.x_m - robot.x, c.y_m - robot.y) > r && !nearNearReached(c.x_m, c.y_m);
+    });
+  }
   return out;
 }
 
@@ -229,41 +319,77 @@ bool FrontierExplorer::chooseFrontier(const common::OccupancyMap& map,
   step->message.clear();
   int tried = 0;
   std::ostringstream failures;
-  while (true) {
+  // Plannable candidates so far (the first plan_candidates of them are compared by plan length).
+  struct Planned {
+    Candidate c;
+    PlanCheck check;
+  };
+  std::vector<Planned> planned;
+  auto wasPlanned = [&](const Candidate& c) {
+    return std::any_of(planned.begin(), planned.end(), [&](const Planned& p) {
+      return std::hypot(p.c.x_m - c.x_m, p.c.y_m - c.y_m) < 1e-9;
+    });
+  };
+  auto commit = [&](const Planned& p) {
+    const Candidate& c = p.c;
+    goal_ = Goal{
+        c.x_m, c.y_m, now_s, p.check.length_m, false, std::hypot(c.x_m - robot.x, c.y_m - robot.y),
+        {}};
+    goal_->frontier_cells.reserve(c.frontier->cells.size());
+    for (const GridCell& cell : c.frontier->cells) {
+      goal_->frontier_cells.push_back(cellCenter(map, cell));
+    }
+    step->new_goal = true;
+    std::ostringstream msg;
+    msg << "new frontier goal " << point(c.x_m, c.y_m)
+        << (c.middle ? " (middle of frontier of " : " (frontier of ") << c.frontier->length_m
+        << " m, centroid " << c.frontier->centroid_distance_m << " m away, plan "
+        << p.check.length_m << " m)";
+    if (planned.size() > 1) msg << ", shortest plan of " << planned.size();
+    const int unplannable = tried - static_cast<int>(planned.size());
+    if (unplannable > 0) msg << " after " << unplannable << " unplannable: " << failures.str();
+    step->message = msg.str();
+  };
+  auto best = [&]() -> const Planned& {
+    return *std::min_element(
+        planned.begin(), planned.end(),
+        [](const Planned& a, const Planned& b) { return a.check.length_m < b.check.length_m; });
+  };
+  while (static_cast<int>(planned.size()) < options_.plan_candidates) {
     // Recomputed after every failure: a blacklisted target may uncover its frontier's fallback.
     const std::vector<Candidate> todo = candidates(map, robot, navigable, result);
-    if (todo.empty()) break;
+    const auto next =
+        std::find_if(todo.begin(), todo.end(), [&](const Candidate& c) { return !wasPlanned(c); });
+    if (next == todo.end()) break;
     if (tried >= options_.max_plan_attempts) {
+      if (!planned.empty()) break;
       std::ostringstream msg;
       msg << "no frontier planned this round (" << tried
           << " tried and blacklisted: " << failures.str() << ")";
       step->message = msg.str();
       return true;
     }
-    const Candidate& c = todo.front();
+    const Candidate c = *next;
     ++tried;
     ++step->plan_attempts;
     const PlanCheck check =
         plan ? plan(c.x_m, c.y_m) : PlanCheck{false, 0.0, "no plan function", true};
     if (check.ok) {
-      goal_ = Goal{c.x_m, c.y_m, now_s, check.length_m, false};
-      step->new_goal = true;
-      std::ostringstream msg;
-      msg << "new frontier goal " << point(c.x_m, c.y_m)
-          << (c.middle ? " (middle of frontier of " : " (frontier of ") << c.frontier->length_m
-          << " m, centroid " << c.frontier->centroid_distance_m << " m away, plan "
-          << check.length_m << " m)";
-      if (tried > 1) msg << " after " << tried - 1 << " unplannable: " << failures.str();
-      step->message = msg.str();
-      return true;
+      planned.push_back(Planned{c, check});
+      continue;
     }
     if (check.transient) {
+      if (!planned.empty()) break;
       step->message = "plan to frontier target " + point(c.x_m, c.y_m) +
                       " failed (transient, retried next update): " + check.message;
       return true;
     }
     blacklist_.push_back(BlacklistedGoal{c.x_m, c.y_m, "plan failed: " + check.message});
     failures << (tried > 1 ? "; " : "") << point(c.x_m, c.y_m) << " " << check.message;
+  }
+  if (!planned.empty()) {
+    commit(best());
+    return true;
   }
   if (tried > 0) {
     step->message = "all " + std::to_string(tried) +
@@ -287,7 +413,7 @@ void FrontierExplorer::finishExploring(double now_s, const PlanFunction& plan, E
       plan ? plan(home_->x, home_->y) : PlanCheck{false, 0.0, "no plan function", true};
   if (check.ok) {
     state_ = ExplorerState::kReturningHome;
-    goal_ = Goal{home_->x, home_->y, now_s, check.length_m, true};
+    goal_ = Goal{home_->x, home_->y, now_s, check.length_m, true, 0.0, {}};
     ++home_goals_;
     step->new_goal = true;
     std::ostringstream msg;
@@ -340,6 +466,21 @@ void FrontierExplorer::stepExploring(const common::OccupancyMap& map, const geom
           << " s, blacklisted; ";
       why = msg.str();
       dropped = true;
+    } else if (options_.goal_reached_radius_m > 0.0 &&
+               goal_->start_distance_m > options_.goal_reached_radius_m &&
+               !nearNearReached(goal_->x_m, goal_->y_m) &&
+               std::hypot(robot.x - goal_->x_m, robot.y - goal_->y_m) <=
+                   options_.goal_reached_radius_m) {
+      // Not blacklisted: the robot stopped short of the point, so a frontier still there may
+      // not have been seen yet. It is tried again after the others (candidates()); given from
+      // within the radius, it takes the controller's full stop, as a goal without the option.
+      near_reached_.push_back(WorldPoint{goal_->x_m, goal_->y_m});
+      why = "goal " + at + " reached (within goal_reached_radius_m); ";
+      dropped = true;
+    } else if (options_.goal_frontier_seen_fraction > 0.0 &&
+               goalFrontierSeenFraction(map) >= options_.goal_frontier_seen_fraction) {
+      why = "frontier of goal " + at + " seen; ";
+      dropped = true;
     } else if (!goalServesFrontier(map, step->frontiers)) {
       why = "frontier at goal " + at + " explored; ";
       dropped = true;
@@ -350,8 +491,23 @@ void FrontierExplorer::stepExploring(const common::OccupancyMap& map, const geom
     goal_.reset();
   }
 
-  if (!chooseFrontier(map, robot, navigable, step->frontiers, now_s, plan, step)) {
-    finishExploring(now_s, plan, step);
+  if (chooseFrontier(map, robot, navigable, step->frontiers, now_s, plan, step)) {
+    no_frontier_since_s_.reset();
+  } else {
+    if (!no_frontier_since_s_ || now_s < *no_frontier_since_s_) no_frontier_since_s_ = now_s;
+    const double waited = now_s - *no_frontier_since_s_;
+    if (waited >= options_.finish_confirm_s) {
+      no_frontier_since_s_.reset();
+      finishExploring(now_s, plan, step);
+    } else {
+      std::ostringstream msg;
+      msg.precision(2);
+      msg << step->message << "no frontier left for " << waited << " s, confirming for "
+          << options_.finish_confirm_s << " s";
+      step->message = msg.str();
+      if (goal_) step->stop = true;
+      goal_.reset();
+    }
   }
   if (dropped && !step->new_goal) step->stop = true;
   step->message = why + step->message;
