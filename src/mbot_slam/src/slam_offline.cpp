@@ -36,9 +36,9 @@
 // --reference-max-dt (0.02 s); relation times find their estimate poses the same way.
 //
 // --reference-check (with --reference) asks how good the reference itself is: for each relation
-// (t1, t2) it matches the scan at t2 against the scan at t1 directly (the branch-and-bound
-// matcher over a window that holds both the SLAM motion and the reference's, then the
-// point-to-line refinement: mbot_core slam/scan_matcher.h), keeps the well-fitting matches
+// (t1, t2) it fits the scan at t2 to the scan at t1 directly (the point-to-line refinement of
+// mbot_core slam/scan_matcher.h, started from the SLAM's motion and from the reference's, the
+// better fit kept; no windowed search, which slides along corridors), keeps the well-fitting ones
 // (refined inliers >= 85 %, RMS <= 3 cm) and compares the three measurements of each such motion
 // (reference, SLAM, scan-to-scan) by the three-cornered hat (mbot_core eval): each one's own
 // translational error (rms, m) and the mean differences, in metrics.json "reference_check" and
