@@ -434,9 +434,9 @@ ReferenceCheck checkReference(const mbot::eval::Trajectory& estimate,
     for (const Pose2D& start : {est, rel.delta}) {
       const mbot::slam::RefineResult f =
           matcher.refine(scans[sb].points, start, mbot::slam::RefineOptions{});
-      if (f.valid && (!fit.valid || f.inlier_fraction > fit.inlier_fraction + 1e-9 ||
-                      (std::abs(f.inlier_fraction - fit.inlier_fraction) <= 1e-9 &&
-                       f.rms_m < fit.rms_m))) {
+      if (f.valid &&
+          (!fit.valid || f.inlier_fraction > fit.inlier_fraction + 1e-9 ||
+           (std::abs(f.inlier_fraction - fit.inlier_fraction) <= 1e-9 && f.rms_m < fit.rms_m))) {
         fit = f;
       }
     }
