@@ -6,9 +6,10 @@ precision of the map left and the distance from home; then the mean per world.
 
     explore_benchmark.py --worlds maze office --seeds 1 2 3 [--rtf 1] [--jobs 1] [--out DIR]
 
-Every mission gets its own ROS master (port 11500 + n), pty and output folder, so --jobs N runs
-N at once (each mission needs about one core at rtf 1: keep N x rtf within the cores you have, or
-the simulator falls behind and the times stretch). Times are sim seconds from the explorer's first
+Every mission gets its own ROS master (port --port-base + n, 11500 by default: two benchmarks at
+once need ranges that do not overlap), pty and output folder, so --jobs N runs N at once (each
+mission needs about one core at rtf 1: keep N x rtf within the cores you have, or the simulator
+falls behind and the times stretch). Times are sim seconds from the explorer's first
 `exploring` status (mission_report.py's explore_done_s, time_s, coverage_99_s). The JSON of each
 mission stays in DIR (default /tmp/explore_benchmark) and the table is also written to
 DIR/table.md. Exit code 1 when a mission did not report."""
@@ -42,7 +43,7 @@ def run_mission(n, world, seed, args):
     report = os.path.join(out, 'report.json')
     if os.path.exists(report):
         os.remove(report)
-    port = 11500 + n
+    port = args.port_base + n
     env = dict(os.environ, ROS_MASTER_URI='http://localhost:%d' % port)
     cmd = ['roslaunch', '-p', str(port), 'mbot_bringup', 'explore.launch', 'headless:=true',
            'world_file:=%s' % world_path(world), 'seed:=%d' % seed, 'rtf:=%g' % args.rtf,
@@ -103,6 +104,9 @@ def main(argv=None):
     p.add_argument('--jobs', type=int, default=1, help='missions at once')
     p.add_argument('--timeout-s', type=float, default=900.0, help='sim seconds per mission')
     p.add_argument('--out', default='/tmp/explore_benchmark')
+    p.add_argument('--port-base', type=int, default=11500,
+                   help='mission n gets ROS master port PORT_BASE + n (two benchmarks at once: '
+                   'give them ranges that do not overlap)')
     p.add_argument('--arg', action='append', default=[],
                    help='extra roslaunch argument for every mission, e.g. --arg x:=0.2')
     args = p.parse_args(argv)
