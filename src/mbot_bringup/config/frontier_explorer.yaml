@@ -14,6 +14,9 @@ target_radius_m: 0.5         # a target is a navigable cell within this of the f
 blacklist_radius_m: 0.25
 max_plan_attempts: 10
 goal_timeout_s: 60.0
+# ... plus this per metre of the goal's planned path: 8 s/m is 0.125 m/s, about half the robot's
+# average; without it the 20 m drive home on the 24 x 21 m campus world ran out of the 60 s.
+goal_timeout_per_m_s: 8.0
 return_home: true
 home_tolerance_m: 0.05
 resume_on_new_frontier: true

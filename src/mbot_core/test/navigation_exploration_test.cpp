@@ -568,6 +568,27 @@ TEST(NavigationExplorer, HomeTimeoutFails) {
   EXPECT_NE(s.message.find("home not reached"), std::string::npos) << s.message;
 }
 
+TEST(NavigationExplorer, TimeoutsGrowWithThePlannedLength) {
+  ExplorerOptions o;
+  o.goal_timeout_per_m_s = 100.0;
+  FrontierExplorer ex{o};
+  FakePlanner planner;
+  const Pose2D robot{0.55, 0.35, 0.0};
+  ExplorerStep s = ex.update(closedRoom(), robot, GoalFeedback::kNone, 10.0, planner.fn());
+  ASSERT_EQ(s.state, ExplorerState::kReturningHome);
+  const double length = s.goal_plan_length_m;
+  ASSERT_GT(length, 0.0);
+  const double limit = 60.0 + 100.0 * length;
+  s = ex.update(closedRoom(), robot, GoalFeedback::kActive, 10.0 + limit - 1.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kReturningHome) << s.message;  // beyond the 60 s alone
+  s = ex.update(closedRoom(), robot, GoalFeedback::kActive, 10.0 + limit + 1.0, planner.fn());
+  EXPECT_EQ(s.state, ExplorerState::kFailed) << s.message;
+  EXPECT_NE(s.message.find("home not reached"), std::string::npos) << s.message;
+
+  o.goal_timeout_per_m_s = -1.0;
+  EXPECT_NE(o.validate().find("goal_timeout_per_m_s"), std::string::npos);
+}
+
 TEST(NavigationExplorer, ResumesExploringWhenANewFrontierAppearsOnTheWayHome) {
   FrontierExplorer ex{ExplorerOptions{}};
   FakePlanner planner;

@@ -34,6 +34,7 @@ bool loadExplorerOptions(const ros::NodeHandle& pnh, ExplorerNodeOptions* o, std
   p.readInRange("blacklist_radius_m", &e.blacklist_radius_m, 0.0, 10.0);
   p.readInRange("max_plan_attempts", &e.max_plan_attempts, 1, 1000);
   p.readInRange("goal_timeout_s", &e.goal_timeout_s, 0.1, 3600.0);
+  p.readInRange("goal_timeout_per_m_s", &e.goal_timeout_per_m_s, 0.0, 1000.0);
   p.read("return_home", &e.return_home);
   p.readInRange("home_tolerance_m", &e.home_tolerance_m, 0.0, 10.0);
   p.read("resume_on_new_frontier", &e.resume_on_new_frontier);

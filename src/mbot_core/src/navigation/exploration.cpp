@@ -55,6 +55,9 @@ std::string ExplorerOptions::validate(const std::string& prefix) const {
   if (!(std::isfinite(goal_timeout_s) && goal_timeout_s > 0.0)) {
     out << prefix << "goal_timeout_s: must be > 0, got " << goal_timeout_s << "\n";
   }
+  if (!(std::isfinite(goal_timeout_per_m_s) && goal_timeout_per_m_s >= 0.0)) {
+    out << prefix << "goal_timeout_per_m_s: must be >= 0, got " << goal_timeout_per_m_s << "\n";
+  }
   if (!(std::isfinite(home_tolerance_m) && home_tolerance_m >= 0.0)) {
     out << prefix << "home_tolerance_m: must be >= 0, got " << home_tolerance_m << "\n";
   }
@@ -141,6 +144,10 @@ void FrontierExplorer::reset() {
   near_reached_.clear();
   blacklist_.clear();
   if (!home_explicit_) home_.reset();
+}
+
+double FrontierExplorer::goalTimeout(const Goal& goal) const {
+  return options_.goal_timeout_s + options_.goal_timeout_per_m_s * goal.plan_length_m;
 }
 
 bool FrontierExplorer::isBlacklisted(double x_m, double y_m) const {
@@ -459,11 +466,10 @@ void FrontierExplorer::stepExploring(const common::OccupancyMap& map, const geom
       addToBlacklist(*goal_, "goal failed");
       why = "goal " + at + " failed, blacklisted; ";
       dropped = true;
-    } else if (now_s - goal_->start_s > options_.goal_timeout_s) {
+    } else if (now_s - goal_->start_s > goalTimeout(*goal_)) {
       addToBlacklist(*goal_, "timed out");
       std::ostringstream msg;
-      msg << "goal " << at << " not reached within " << options_.goal_timeout_s
-          << " s, blacklisted; ";
+      msg << "goal " << at << " not reached within " << goalTimeout(*goal_) << " s, blacklisted; ";
       why = msg.str();
       dropped = true;
     } else if (options_.goal_reached_radius_m > 0.0 &&
@@ -532,12 +538,12 @@ void FrontierExplorer::stepReturningHome(const common::OccupancyMap& map,
     step->message = msg.str();
     return;
   }
-  if (goal_ && now_s - goal_->start_s > options_.goal_timeout_s) {
+  if (goal_ && now_s - goal_->start_s > goalTimeout(*goal_)) {
     state_ = ExplorerState::kFailed;
+    std::ostringstream msg;
+    msg << "home not reached within " << goalTimeout(*goal_) << " s";
     goal_.reset();
     step->stop = true;
-    std::ostringstream msg;
-    msg << "home not reached within " << options_.goal_timeout_s << " s";
     step->message = msg.str();
     return;
   }

@@ -83,9 +83,13 @@ struct ExplorerOptions {
   int max_plan_attempts = 10;        // frontiers tried (nearest centroid first) per decision before
                                      // giving up this round (>= 1)
   double goal_timeout_s = 60.0;      // a goal not reached within this is blacklisted (> 0)
-  bool return_home = true;           // when no frontier is left: drive to the home pose, then done
-  double home_tolerance_m = 0.05;    // informational: robot distance to home reported when done
-                                     // (>= 0); a larger final distance is mentioned in the message
+  // ... plus this many seconds per metre of the goal's planned path (>= 0): a long drive, e.g.
+  // home across a large world, is not cut short (the same for the home goal, whose timeout
+  // fails the mission).
+  double goal_timeout_per_m_s = 0.0;
+  bool return_home = true;         // when no frontier is left: drive to the home pose, then done
+  double home_tolerance_m = 0.05;  // informational: robot distance to home reported when done
+                                   // (>= 0); a larger final distance is mentioned in the message
   // While returning home, resume exploring when a usable frontier candidate appears.
   bool resume_on_new_frontier = true;
   // Re-targeting while driving (0 = off for each):
@@ -200,6 +204,8 @@ class FrontierExplorer {
     bool middle = false;
   };
 
+  // goal_timeout_s + goal_timeout_per_m_s * the goal's planned length.
+  double goalTimeout(const Goal& goal) const;
   bool isBlacklisted(double x_m, double y_m) const;
   // Within blacklist_radius_m of a goal dropped by goal_reached_radius_m before.
   bool nearNearReached(double x_m, double y_m) const;
