@@ -400,26 +400,16 @@ ReferenceCheck checkReference(const mbot::eval::Trajectory& estimate,
                               const std::vector<mbot::eval::Relation>& relations,
                               const std::vector<ScanPoints>& scans, double max_dt_s) {
   ReferenceCheck out;
-  auto nearest_scan = [&](double t) -> long {
-    const auto it = std::lower_bound(scans.begin(), scans.end(), t,
-                                     [](const ScanPoints& s, double v) { return s.stamp_s < v; });
-    long best = -1;
-    double best_dt = max_dt_s;
-    for (auto c : {it, it == scans.begin() ? scans.end() : it - 1}) {
-      if (c == scans.end()) continue;
-      if (std::abs(c->stamp_s - t) <= best_dt) {
-        best_dt = std::abs(c->stamp_s - t);
-        best = static_cast<long>(c - scans.begin());
-      }
-    }
-    return best;
-  };
+  // The scans' stamps as a trajectory, so that nearestSample() finds them as it finds poses.
+  mbot::eval::Trajectory scan_times;
+  for (const ScanPoints& s : scans) scan_times.push_back({s.stamp_s, Pose2D{}});
   mbot::slam::ScanMatcher matcher{mbot::slam::ScanMatcherOptions{}};
   std::vector<Pose2D> ref, slam, direct;
   for (const mbot::eval::Relation& rel : relations) {
     const long a = mbot::eval::nearestSample(estimate, rel.t1, max_dt_s);
     const long b = mbot::eval::nearestSample(estimate, rel.t2, max_dt_s);
-    const long sa = nearest_scan(rel.t1), sb = nearest_scan(rel.t2);
+    const long sa = mbot::eval::nearestSample(scan_times, rel.t1, max_dt_s);
+    const long sb = mbot::eval::nearestSample(scan_times, rel.t2, max_dt_s);
     if (a < 0 || b < 0 || sa < 0 || sb < 0 || scans[sa].points.size() < 20 ||
         scans[sb].points.size() < 20) {
       continue;
