@@ -194,6 +194,10 @@ class MoveBaseTest(unittest.TestCase):
         state, text = self.wait_done(self.client, 5.0, 'the first goal to be preempted')
         print('first goal: %s: %s' % (state, text))
         self.assertEqual(state, GoalStatus.PREEMPTED, text)
+        # Each client reads the server's status on its own subscription: the second may learn
+        # that its goal is active a moment after the first learns it was preempted.
+        self.s.wait_for(lambda: self.client2.get_state() != GoalStatus.PENDING, 2.0,
+                        'the second goal to leave PENDING')
         self.assertEqual(self.client2.get_state(), GoalStatus.ACTIVE,
                          self.client2.get_goal_status_text())
         self.s.wait_for(lambda: self.s.speed() > 0.1 and self.s.position()[1] < 0.8, 30.0,

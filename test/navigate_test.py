@@ -84,7 +84,7 @@ class NavigateTest(unittest.TestCase):
     def planner_state_after(self, sent, x, y):
         """The planner's state about the goal (x, y) clicked at `sent`, or None yet."""
         p = self.s.planner
-        if p is None or p.header.stamp < sent:
+        if p is None or p.goal.header.stamp != sent:  # the status carries the goal it is about
             return None
         g = p.goal.pose.position
         return p.state if math.hypot(g.x - x, g.y - y) < 1e-6 else None

@@ -139,9 +139,11 @@ class Stack:
         g.header.stamp = rospy.Time.now()
         g.pose.position.x, g.pose.position.y = x, y
         g.pose.orientation.z, g.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
-        sent = rospy.Time.now()
         self.goal_pub.publish(g)
-        return sent
+        # The goal's own stamp: the planner copies the goal into its status, so a status about
+        # this goal is found by it. (A status's header stamp is the planner's clock, which may
+        # run a /clock tick behind this node's: it cannot tell which goal a status is about.)
+        return g.header.stamp
 
     def start_drive(self):
         """Sends the waypoint farther from the robot and waits until it drives; returns it."""
