@@ -29,4 +29,5 @@ goal_frontier_seen_fraction: 1.0  # drop a goal once this fraction of its fronti
 frontier_order: nearest_centroid  # or shortest_path (the detector's path distance to the target)
 finish_confirm_s: 1.0             # "no frontier left" must hold this long before going home
 plan_candidates: 1                # plan this many candidates, take the shortest plan
+turn_cost_m_per_rad: 0.0          # + this per radian of turn towards a candidate (0 = off)
 tf_max_future_s: 1.0         # tf stamped further ahead of now is dropped (tf_guard.h)

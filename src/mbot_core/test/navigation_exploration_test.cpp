@@ -322,6 +322,32 @@ TEST(NavigationExplorer, PlanCandidatesTakesTheShortestPlan) {
   EXPECT_NE(o.validate().find("plan_candidates"), std::string::npos);
 }
 
+TEST(NavigationExplorer, TurnCostPrefersTheFrontierAhead) {
+  // Left frontier: centroid 0.7 m away, its target behind a robot facing +x; right: 2 m ahead.
+  for (const double cost : {0.0, 1.0}) {
+    for (const double heading : {0.0, M_PI}) {
+      SCOPED_TRACE("turn_cost_m_per_rad " + std::to_string(cost) + ", heading " +
+                   std::to_string(heading));
+      ExplorerOptions o;
+      o.turn_cost_m_per_rad = cost;
+      FrontierExplorer ex{o};
+      FakePlanner planner;
+      const Pose2D robot{kRobot.x, kRobot.y, heading};
+      const ExplorerStep s = ex.update(corridor(), robot, GoalFeedback::kNone, 0.0, planner.fn());
+      ASSERT_TRUE(s.new_goal) << s.message;
+      // 0.7 + 1 m/rad x pi > 2.0 + 0: ahead wins only when turning costs and the left is behind.
+      const bool right = cost > 0.0 && heading == 0.0;
+      EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, right ? kRightX : kLeftX, kTargetY))
+          << s.goal_x_m;
+    }
+  }
+  ExplorerOptions o;
+  o.turn_cost_m_per_rad = -0.1;
+  EXPECT_NE(o.validate().find("turn_cost_m_per_rad"), std::string::npos);
+  o.turn_cost_m_per_rad = NAN;
+  EXPECT_NE(o.validate().find("turn_cost_m_per_rad"), std::string::npos);
+}
+
 TEST(NavigationExplorer, UnplannableFrontierIsBlacklistedAndTheNextOneTried) {
   FrontierExplorer ex{ExplorerOptions{}};
   FakePlanner planner;

@@ -42,6 +42,7 @@ bool loadExplorerOptions(const ros::NodeHandle& pnh, ExplorerNodeOptions* o, std
   p.readInRange("goal_frontier_seen_fraction", &e.goal_frontier_seen_fraction, 0.0, 1.0);
   p.readInRange("finish_confirm_s", &e.finish_confirm_s, 0.0, 60.0);
   p.readInRange("plan_candidates", &e.plan_candidates, 1, 100);
+  p.readInRange("turn_cost_m_per_rad", &e.turn_cost_m_per_rad, 0.0, 100.0);
   std::string order = nav::toString(e.order);
   p.readNonEmpty("frontier_order", &order);
   if (!nav::parseFrontierOrder(order, &e.order)) {
@@ -136,7 +137,16 @@ void ExplorerNode::onPlannerStatus(const mbot_msgs::NavStatus::ConstPtr& msg) {
 }
 
 void ExplorerNode::onControllerStatus(const mbot_msgs::NavStatus::ConstPtr& msg) {
-  if (msg->state == "goal_reached" && isOurGoal(*msg)) feedback_ = nav::GoalFeedback::kReached;
+  if (feedback_ != nav::GoalFeedback::kActive || !isOurGoal(*msg)) return;
+  // A frontier goal takes any heading, but the planner's /plan still ends in the last segment's
+  // direction (rviz needs a unit quaternion there), so the controller would turn to it on the
+  // spot once there: the position is what was asked for, and the lidar sees all round anyway.
+  const bool reached = msg->state == "goal_reached" ||
+                       (!goal_has_heading_ && msg->state == "turning_to_final_heading");
+  if (!reached) return;
+  feedback_ = nav::GoalFeedback::kReached;
+  // The next goal now, not at the next timer tick: the robot would stand waiting for it.
+  update();
 }
 
 bool ExplorerNode::onRestart(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
@@ -149,7 +159,9 @@ bool ExplorerNode::onRestart(std_srvs::Trigger::Request&, std_srvs::Trigger::Res
   return true;
 }
 
-void ExplorerNode::onTimer(const ros::TimerEvent&) {
+void ExplorerNode::onTimer(const ros::TimerEvent&) { update(); }
+
+void ExplorerNode::update() {
   if (!have_map_) {
     ROS_INFO_THROTTLE(10.0, "frontier_explorer: waiting for /map");
     return;
@@ -212,6 +224,7 @@ void ExplorerNode::carryOut(const nav::ExplorerStep& step) {
   srv.request.goal.header.stamp = ros::Time::now();
   srv.request.goal.pose.position.x = step.goal_x_m;
   srv.request.goal.pose.position.y = step.goal_y_m;
+  goal_has_heading_ = step.goal_yaw_rad.has_value();
   if (step.goal_yaw_rad) {
     srv.request.goal.pose.orientation = quaternionFromYaw(*step.goal_yaw_rad);
   } else {

@@ -5,6 +5,9 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+
+#include "mbot_core/geometry/angles.h"
 
 namespace mbot::navigation {
 namespace {
@@ -63,6 +66,9 @@ std::string ExplorerOptions::validate(const std::string& prefix) const {
   }
   if (order != FrontierOrder::kNearestCentroid && order != FrontierOrder::kShortestPath) {
     out << prefix << "order: unknown frontier order " << static_cast<int>(order) << "\n";
+  }
+  if (!(std::isfinite(turn_cost_m_per_rad) && turn_cost_m_per_rad >= 0.0)) {
+    out << prefix << "turn_cost_m_per_rad: must be >= 0, got " << turn_cost_m_per_rad << "\n";
   }
   if (!(std::isfinite(finish_confirm_s) && finish_confirm_s >= 0.0)) {
     out << prefix << "finish_confirm_s: must be >= 0, got " << finish_confirm_s << "\n";
@@ -298,11 +304,22 @@ std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
     }
     if (std::isfinite(best)) out.push_back(Candidate{target.x, target.y, &f, true});
   }
-  if (options_.order == FrontierOrder::kShortestPath) {
-    // The detector's path distance to the frontier's target (the fallback's frontier too).
-    std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
-      return a.frontier->target_path_distance_m < b.frontier->target_path_distance_m;
-    });
+  if (options_.order == FrontierOrder::kShortestPath || options_.turn_cost_m_per_rad > 0.0) {
+    // The order's distance: the detector's path distance to the frontier's target (the
+    // fallback's frontier too), or the straight line to its centroid; plus the turn.
+    auto cost = [&](const Candidate& c) {
+      const double d = options_.order == FrontierOrder::kShortestPath
+                           ? c.frontier->target_path_distance_m
+                           : c.frontier->centroid_distance_m;
+      const double bearing = std::atan2(c.y_m - robot.y, c.x_m - robot.x);
+      return d + options_.turn_cost_m_per_rad * std::abs(geometry::angleDiff(bearing, robot.theta));
+    };
+    std::vector<std::pair<double, Candidate>> keyed;
+    keyed.reserve(out.size());
+    for (const Candidate& c : out) keyed.emplace_back(cost(c), c);
+    std::stable_sort(keyed.begin(), keyed.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (size_t i = 0; i < out.size(); ++i) out[i] = keyed[i].second;
   }
   if (options_.goal_reached_radius_m > 0.0) {
     // Candidates within goal_reached_radius_m of the robot last: the robot has scanned from

@@ -60,6 +60,7 @@ class ExplorerNode {
   void onControllerStatus(const mbot_msgs::NavStatus::ConstPtr& msg);
   bool onRestart(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void onTimer(const ros::TimerEvent& event);
+  void update();
   void carryOut(const mbot::navigation::ExplorerStep& step);
   void publishMarkers(const mbot::navigation::FrontierResult& frontiers,
                       const mbot::navigation::ExplorerStep& step);
@@ -90,6 +91,7 @@ class ExplorerNode {
   bool goal_sent_ = false;
   double goal_x_ = 0.0;
   double goal_y_ = 0.0;
+  bool goal_has_heading_ = false;  // the home goal; frontier goals take any heading
   ros::Time goal_sent_at_;
   mbot::navigation::GoalFeedback feedback_ = mbot::navigation::GoalFeedback::kNone;
 

@@ -112,6 +112,12 @@ struct ExplorerOptions {
   // shortest plan becomes the goal (1 = the first plannable one; >= 1). The straight-line order
   // does not see walls: a frontier behind one is near by centroid and far by path.
   int plan_candidates = 1;
+  // Turning costs time as driving does: candidates are ordered by their distance (the order's
+  // own: centroid or detector path) plus this many metres per radian between the robot's
+  // heading and the straight line to the candidate's target (0 = heading ignored; >= 0). A goal
+  // ahead keeps the robot going; one behind it costs a turn on the spot now and, often, the
+  // way back later.
+  double turn_cost_m_per_rad = 0.0;
 
   // "" when valid, else one "<prefix><field>: reason" line per bad field.
   std::string validate(const std::string& prefix = "") const;
