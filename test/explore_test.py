@@ -1,8 +1,9 @@
 #!/usr/bin/python3
-"""Exploration of the maze (explore.test): waits for mission_report's summary and checks it:
-explored to the end (frontier_explorer done), at least 99 % of the reachable free space known,
-no collision, the robot back within 0.05 m of its start, the map saved as PGM + YAML and the PNG
-drawn, the map's walls where the world's are (wall precision >= 0.98, no free cell outside the
+"""Exploration of a world (explore.test: the maze; explore_wing.test: the 24 m wing): waits for
+mission_report's summary and checks it: explored to the end (frontier_explorer done), at least
+99 % of the reachable free space known, no collision, the robot back within 0.05 m of its start,
+the map saved as PGM + YAML and the PNG drawn, the map's walls where the world's are (wall
+precision >= ~min_wall_precision, 0.98 unless the test says otherwise; no free cell outside the
 world). Prints the summary."""
 import json
 import os
@@ -16,7 +17,9 @@ from std_msgs.msg import String
 class ExploreTest(unittest.TestCase):
     def test_exploration_completes(self):
         rospy.init_node('explore_test')
-        msg = rospy.wait_for_message('mission_report/summary', String, timeout=850.0)
+        min_wall_precision = rospy.get_param('~min_wall_precision', 0.98)
+        msg = rospy.wait_for_message('mission_report/summary', String,
+                                     timeout=rospy.get_param('~timeout_s', 850.0))
         r = json.loads(msg.data)
         print('exploration summary: %s' % json.dumps(r, sort_keys=True))
         self.assertEqual(r['outcome'], 'done', r.get('message'))
@@ -30,7 +33,7 @@ class ExploreTest(unittest.TestCase):
         self.assertLessEqual(r['explore_done_s'], r['time_s'])
         self.assertIsNotNone(r['coverage_99_s'])
         self.assertGreater(r['path_length_m'], 5.0)
-        self.assertGreaterEqual(r['wall_precision'], 0.98)
+        self.assertGreaterEqual(r['wall_precision'], min_wall_precision)
         self.assertEqual(r['free_outside_world'], 0)
         self.assertTrue(r['map_file'] and os.path.exists(r['map_file']), r['map_file'])
         self.assertTrue(os.path.exists(os.path.splitext(r['map_file'])[0] + '.pgm'))

@@ -9,6 +9,8 @@ Worlds (see worlds/README.md):
   campus  24 x 21 m floor (larger than the SLAM grid's default size): 4 x 3 rooms of 6 x 7 m
           joined by 1 m doorways (a random spanning tree of the rooms plus a few extra doors,
           fixed seed) and furniture along the walls.
+  wing    24 x 5 m: 4 rooms of 6 x 5 m in a row, made like the campus (longer than the SLAM
+          grid's default size, small enough to explore in a test).
 
 Every world is made so that the robot's start pose (0, 0, heading 0) lies in free space, far from
 any wall. Output is deterministic: the same script writes byte-identical files on every run, and
@@ -37,6 +39,8 @@ MAZE_EXTRA_OPENINGS = 3
 CAMPUS_SEED = 2026
 CAMPUS_COLS, CAMPUS_ROWS, CAMPUS_ROOM_W_M, CAMPUS_ROOM_H_M = 4, 3, 6.0, 7.0
 CAMPUS_EXTRA_DOORS = 3
+WING_SEED = 2027
+WING_COLS, WING_ROOM_W_M, WING_ROOM_H_M = 4, 6.0, 5.0
 
 
 class Grid:
@@ -259,13 +263,23 @@ def make_office():
 # ---------------------------------------------------------------------------------------- campus
 
 def make_campus():
-    """4 x 3 rooms of 6 x 7 m (24 x 21 m outer), 0.1 m walls. Which neighbouring rooms share a
-    1 m doorway is a random spanning tree of the rooms (like the maze's cells) plus a few extra
-    doors; each doorway sits at a random place along its wall. Furniture: 1-3 blocks per room
-    against its walls, never in front of a doorway. The start (world (0, 0)) is the centre of the
+    """4 x 3 rooms of 6 x 7 m (24 x 21 m outer); see make_rooms."""
+    return make_rooms('campus', CAMPUS_SEED, CAMPUS_COLS, CAMPUS_ROWS, CAMPUS_ROOM_W_M,
+                      CAMPUS_ROOM_H_M, CAMPUS_EXTRA_DOORS)
+
+
+def make_wing():
+    """4 rooms of 6 x 5 m in a row (24 x 5 m outer); see make_rooms."""
+    return make_rooms('wing', WING_SEED, WING_COLS, 1, WING_ROOM_W_M, WING_ROOM_H_M, 0)
+
+
+def make_rooms(name, seed, cols, rows, rw, rh, extra_doors):
+    """cols x rows rooms of rw x rh m, 0.1 m walls. Which neighbouring rooms share a 1 m doorway
+    is a random spanning tree of the rooms (like the maze's cells) plus extra_doors more doors;
+    each doorway sits at a random place along its wall. Furniture: 1-3 blocks per room against
+    its walls, never in front of a doorway. The start (world (0, 0)) is the centre of the
     lower-left room, facing +x."""
-    rng = random.Random(CAMPUS_SEED)
-    cols, rows, rw, rh = CAMPUS_COLS, CAMPUS_ROWS, CAMPUS_ROOM_W_M, CAMPUS_ROOM_H_M
+    rng = random.Random(seed)
     wall, door = 0.10, 1.0
     W, H = cols * rw, rows * rh
     grid = Grid(W, H)
@@ -275,7 +289,7 @@ def make_campus():
                    [frozenset(((c, r), (c, r + 1))) for c in range(cols) for r in range(rows - 1)],
                    key=sorted)
     closed = [w for w in walls if w not in passages]
-    for w in rng.sample(closed, CAMPUS_EXTRA_DOORS):
+    for w in rng.sample(closed, extra_doors):
         passages.add(w)
     doors = {}  # passage -> doorway centre along its wall (metres, local x or y)
     for c in range(1, cols):  # vertical walls at x = c * rw
@@ -342,7 +356,7 @@ def make_campus():
     origin = (-rw / 2, -rh / 2)
     centres = [((c + 0.5) * rw + origin[0], (r + 0.5) * rh + origin[1])
                for c in range(cols) for r in range(rows)]
-    check_world('campus', grid, origin, centres)
+    check_world(name, grid, origin, centres)
     return grid, origin
 
 
@@ -371,6 +385,7 @@ def build_all():
     arena, arena_origin = make_arena()
     office, office_origin = make_office()
     campus, campus_origin = make_campus()
+    wing, wing_origin = make_wing()
     worlds = [
         ('maze', maze, maze_origin, '%d x %d cells of %.1f m, seed %d, %d extra openings (loops)'
          % (MAZE_COLS, MAZE_ROWS, MAZE_CELL_M, MAZE_SEED, loops)),
@@ -378,6 +393,8 @@ def build_all():
         ('office', office, office_origin, '12 x 10 m floor: 6 rooms, 1.2 m corridor, 0.8 m doors'),
         ('campus', campus, campus_origin, '%d x %d rooms of %.0f x %.0f m, seed %d, 1 m doors, '
          'furniture' % (CAMPUS_COLS, CAMPUS_ROWS, CAMPUS_ROOM_W_M, CAMPUS_ROOM_H_M, CAMPUS_SEED)),
+        ('wing', wing, wing_origin, '%d rooms of %.0f x %.0f m in a row, seed %d, 1 m doors, '
+         'furniture' % (WING_COLS, WING_ROOM_W_M, WING_ROOM_H_M, WING_SEED)),
     ]
     files = {}
     for name, grid, origin, comment in worlds:
