@@ -30,6 +30,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(mbot_sim_firmware_link_test PRIVATE -Wall -Wextra -Werror)
   find_package(rostest REQUIRED)
   add_rostest(test/driver_kill.test DEPENDENCIES mbot_sim)
+  add_rostest(test/worlds.test)
 endif()
 
 catkin_install_python(PROGRAMS scripts/measure_driver_kill.py
