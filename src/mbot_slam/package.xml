@@ -28,6 +28,7 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <test_depend>rosgraph_msgs</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
 </package>

@@ -52,6 +52,7 @@ scan_queue_size: 20         # scans waiting for odometry; beyond it the oldest i
 odom_max_speed_m_s: 1.5
 odom_max_rate_rad_s: 12.0
 odom_max_gap_s: 0.2         # odometry tf silent longer than this (a restarted node): a discontinuity
+                            #   (watched per tf sample: a stall of this node is not a silence)
 odom_rebase_std_xy_m: 0.1   # after a discontinuity (the robot moved unmeasured): cloud spread,
 odom_rebase_std_theta_rad: 0.1
 odom_rebase_speed_m_s: 0.5  # ... at least half of what the robot can move and turn during the

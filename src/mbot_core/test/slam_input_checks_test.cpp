@@ -155,7 +155,11 @@ TEST(OdometryWatch, SilencesBackwardTimeAndJumpsAreDiscontinuities) {
   // No silence but a step no robot makes (odometry ~reset while far from its origin).
   EXPECT_TRUE(w.discontinuity(1.62, {1.0, 0.5, 0}, &why));
   EXPECT_NE(why.find("odometry moved"), std::string::npos) << why;
-  EXPECT_TRUE(w.discontinuity(1.5, {1.0, 0.5, 0}, &why));
+  // A late sample (0.125 s, as maze.bag has one at 109.18 -> 109.055 s) is no break, and the
+  // stream goes on from the newest.
+  EXPECT_FALSE(w.discontinuity(1.495, {1.0, 0.5, 0}, &why));
+  EXPECT_FALSE(w.discontinuity(1.63, {1.002, 0.5, 0}, &why)) << why;
+  EXPECT_TRUE(w.discontinuity(1.4, {1.0, 0.5, 0}, &why));  // 0.23 s back
   EXPECT_NE(why.find("went back"), std::string::npos) << why;
   EXPECT_FALSE(w.discontinuity(std::nan(""), {0, 0, 0}, &why));
   w.reset();

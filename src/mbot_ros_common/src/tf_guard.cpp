@@ -2,14 +2,18 @@
 
 #include <tf2/exceptions.h>
 
+#include <utility>
+
 namespace mbot_ros_common {
 
 GuardedTfListener::GuardedTfListener(tf2_ros::Buffer& buffer, double max_future_s,
                                      const std::string& who)
     : buffer_(buffer), max_future_s_(max_future_s), who_(who), spinner_(1, &queue_) {
   nh_.setCallbackQueue(&queue_);
-  // Queue sizes as tf2_ros::TransformListener's.
-  tf_sub_ = nh_.subscribe("/tf", 100, &GuardedTfListener::onDynamic, this);
+  // tf2_ros::TransformListener queues 100 /tf messages: 0.3 s of a bag played at 3x (120
+  // messages a second). A process stopped for longer (a loaded machine) then loses samples when
+  // it resumes; 2000 hold several seconds of any stream here.
+  tf_sub_ = nh_.subscribe("/tf", 2000, &GuardedTfListener::onDynamic, this);
   static_sub_ = nh_.subscribe("/tf_static", 100, &GuardedTfListener::onStatic, this);
   spinner_.start();
 }
@@ -18,6 +22,11 @@ GuardedTfListener::~GuardedTfListener() {
   spinner_.stop();
   tf_sub_.shutdown();
   static_sub_.shutdown();
+}
+
+void GuardedTfListener::setObserver(Observer observer) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  observer_ = std::move(observer);
 }
 
 unsigned long GuardedTfListener::droppedCount() const {
@@ -54,6 +63,7 @@ void GuardedTfListener::onTf(const ros::MessageEvent<tf2_msgs::TFMessage const>&
       }
       continue;
     }
+    if (!is_static && observer_) observer_(t);
     try {
       buffer_.setTransform(t, authority, is_static);
     } catch (const tf2::TransformException& e) {

@@ -112,9 +112,10 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh, const SlamNodeOption
       nh_(nh),
       pnh_(pnh),
       tf_buffer_(ros::Duration(30.0)),
+      odom_watch_(options.odom_jump),
       tf_listener_(tf_buffer_, kMaxTfFutureS, "mbot_slam"),
-      pipeline_(options, &tf_buffer_),
-      odom_watch_(options.odom_jump) {
+      pipeline_(options, &tf_buffer_) {
+  tf_listener_.setObserver([this](const geometry_msgs::TransformStamped& t) { onOdomSample(t); });
   if (options_.backend != "graph") return;
   if (options_.slam.mode == mbot::slam::SlamMode::kLocalization) {
     ROS_WARN(
@@ -227,7 +228,11 @@ void SlamNode::checkClock(const ros::Time& now) {
            now.toSec());
   tf_buffer_.clear();
   pipeline_.clearQueue();
-  odom_watch_.reset();
+  {
+    std::lock_guard<std::mutex> lock(odom_mutex_);
+    odom_watch_.reset();
+    pending_odom_break_ = OdomBreak{};
+  }
   pipeline_.slam().reset();
   restartGraph(nullptr);
   trajectory_.poses.clear();
@@ -332,23 +337,40 @@ void SlamNode::maybeSaveState() {
   state_writer_->submit(state_path_, std::move(snapshot));
 }
 
-void SlamNode::watchOdometry() {
-  geometry_msgs::TransformStamped t;
-  try {
-    t = tf_buffer_.lookupTransform(options_.odom_frame, options_.base_frame, ros::Time(0));
-  } catch (const tf2::TransformException&) {
+void SlamNode::onOdomSample(const geometry_msgs::TransformStamped& t) {
+  // tf frame names may carry a leading '/' (tf1 style); tf2 ignores it.
+  const auto bare = [](const std::string& f) { return f.empty() || f[0] != '/' ? f : f.substr(1); };
+  if (bare(t.header.frame_id) != bare(options_.odom_frame) ||
+      bare(t.child_frame_id) != bare(options_.base_frame)) {
     return;
   }
   const Pose2D pose{t.transform.translation.x, t.transform.translation.y,
                     yawOf(t.transform.rotation)};
+  std::lock_guard<std::mutex> lock(odom_mutex_);
   std::string why;
   if (!odom_watch_.discontinuity(t.header.stamp.toSec(), pose, &why)) return;
+  OdomBreak& b = pending_odom_break_;
+  b.up_to_s = b.pending ? std::max(b.up_to_s, t.header.stamp.toSec()) : t.header.stamp.toSec();
+  b.gap_s = b.pending ? std::max(b.gap_s, odom_watch_.lastGapS()) : odom_watch_.lastGapS();
+  b.why = why;
+  b.pending = true;
+}
+
+void SlamNode::watchOdometry() {
+  // onOdomSample runs before a sample enters the buffer: a scan that needs the sample after a
+  // break cannot be processed before the break is handed over here.
+  OdomBreak b;
+  {
+    std::lock_guard<std::mutex> lock(odom_mutex_);
+    b = pending_odom_break_;
+    pending_odom_break_ = OdomBreak{};
+  }
+  if (!b.pending) return;
   ROS_WARN(
       "mbot_slam: %s -> %s discontinuous: %s; scans up to %.3f s dropped, the next one "
       "rebases the odometry (map -> odom absorbs it)",
-      options_.odom_frame.c_str(), options_.base_frame.c_str(), why.c_str(),
-      t.header.stamp.toSec());
-  pipeline_.markOdometryDiscontinuity(t.header.stamp.toSec(), odom_watch_.lastGapS(), why);
+      options_.odom_frame.c_str(), options_.base_frame.c_str(), b.why.c_str(), b.up_to_s);
+  pipeline_.markOdometryDiscontinuity(b.up_to_s, b.gap_s, b.why);
 }
 
 void SlamNode::processPending() {

@@ -5,7 +5,9 @@ agree with the estimate in: on the maze the particle filter leaves nothing to co
 own namespaces and in the map frame; /map is drawn from the keyframes (static_map answers with
 it, save_map writes it), /slam/pose follows the simulator's ground truth; an /initialpose folds
 the back end's map into the front end and restarts the graph without losing the map; a kill -9
-of the node: the respawned node resumes on the back end's map and starts a graph on it."""
+of the node: the respawned node resumes on the back end's map and starts a graph on it. The node
+stopped for 0.25 s (SIGSTOP, as a loaded machine may stall it) takes up the odometry where it
+left it: no discontinuity, no rebase (the odometry stream had no gap, only the node did)."""
 import math
 import os
 import shutil
@@ -24,6 +26,7 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from mbot_msgs.srv import SaveMap
 from nav_msgs.msg import OccupancyGrid, Odometry
 from nav_msgs.srv import GetMap
+from rosgraph_msgs.msg import Log
 from visualization_msgs.msg import Marker, MarkerArray
 
 
@@ -67,10 +70,12 @@ class SlamGraphTest(unittest.TestCase):
         cls.maps = []
         cls.truth = []  # (t, x, y, yaw)
         cls.poses = []  # (t, x, y, yaw)
+        cls.breaks = []  # mbot_slam's log lines on odometry discontinuities
         rospy.Subscriber('slam/graph', MarkerArray, cls.on_graph)
         rospy.Subscriber('map', OccupancyGrid, cls.on_map)
         rospy.Subscriber('mbot_sim/ground_truth', Odometry, cls.on_truth)
         rospy.Subscriber('slam/pose', PoseWithCovarianceStamped, cls.on_pose)
+        rospy.Subscriber('rosout', Log, cls.on_log)
         # Not latched: a respawned node would take it again.
         cls.initial_pub = rospy.Publisher('initialpose', PoseWithCovarianceStamped, queue_size=1)
 
@@ -85,6 +90,12 @@ class SlamGraphTest(unittest.TestCase):
             cls.map = msg
             cls.maps.append(msg)
             del cls.maps[:-5]
+
+    @classmethod
+    def on_log(cls, msg):
+        if msg.name == '/mbot_slam' and 'discontinuous' in msg.msg:
+            with cls.lock:
+                cls.breaks.append(msg.msg)
 
     @classmethod
     def on_truth(cls, msg):
@@ -136,11 +147,26 @@ class SlamGraphTest(unittest.TestCase):
         n = len(nodes.points)
         self.assertEqual(len(edges.points), 2 * (n - 1))
         # Consecutive keyframes are close (0.1 m apart, a few cm more at most).
-        for a, b in zip(edges.points[0::2], edges.points[1::2]):
-            self.assertLess(math.hypot(a.x - b.x, a.y - b.y), 0.5)
+        for i, (a, b) in enumerate(zip(edges.points[0::2], edges.points[1::2])):
+            self.assertLess(math.hypot(a.x - b.x, a.y - b.y), 0.5,
+                            'keyframes %d-%d of %d: (%.3f, %.3f) -> (%.3f, %.3f)' %
+                            (i, i + 1, n, a.x, a.y, b.x, b.y))
         return ns
 
     def test_graph_map_pose_and_fold(self):
+        # 0. A stall of the node (0.25 s wall, 0.75 s of the bag) is not a gap in the odometry.
+        # (Not longer: the player's outgoing queue, 100 messages, holds about 0.8 s of the
+        # bag's /tf at 3x; what it drops beyond that is a gap in what the node receives.)
+        wait_wall(lambda: self.latest_graph() is not None and
+                  len(by_ns(self.latest_graph())['keyframes'].points) >= 20, 60, '20 keyframes')
+        pid = slam_pid()
+        self.assertIsNotNone(pid)
+        os.kill(pid, signal.SIGSTOP)
+        try:
+            time.sleep(0.25)
+        finally:
+            os.kill(pid, signal.SIGCONT)
+
         # 1. The graph grows and closes loops.
         def closed():
             g = self.latest_graph()
@@ -185,6 +211,8 @@ class SlamGraphTest(unittest.TestCase):
         worst, n = self.pose_error()
         self.assertGreater(n, 100)
         self.assertLess(worst, 0.1)
+        with self.lock:
+            self.assertEqual(self.breaks, [], 'the stall was taken for an odometry break')
         known_before = known_cells(self.map)
 
         # 2. /initialpose at the true pose: the map is folded into the front end, the graph

@@ -142,6 +142,9 @@ bool OdometryWatch::discontinuity(double stamp_s, const geometry::Pose2D& pose, 
     return false;
   }
   if (stamp_s == stamp_s_) return false;
+  // A late sample (a burst reordered on its way, a clock offset re-estimated upstream: both in
+  // the MBot's own recordings): tf sorts it in; it neither breaks nor resumes the stream.
+  if (stamp_s < stamp_s_ && stamp_s_ - stamp_s <= options_.max_gap_s) return false;
   bool jump = false;
   std::string reason;
   if (stamp_s < stamp_s_) {

@@ -8,6 +8,10 @@
 // first drop per child frame is logged with the frames and the stamps, later ones every 10 s.
 // Like tf2_ros::TransformListener it clears the buffer when ros::Time jumps back (bag loop,
 // simulator restart), and it runs its callbacks on its own thread.
+//
+// An observer (setObserver) sees every non-static transform that goes into the buffer, on the
+// listener's thread, just before it goes in: a node can watch a stream sample by sample (gaps in
+// the odometry), which polling the buffer's newest transform cannot tell from its own stalls.
 #pragma once
 
 #include <ros/callback_queue.h>
@@ -15,6 +19,7 @@
 #include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/buffer.h>
 
+#include <functional>
 #include <map>
 #include <mutex>
 #include <string>
@@ -31,6 +36,12 @@ class GuardedTfListener {
 
   // Transforms dropped so far for being stamped in the future.
   unsigned long droppedCount() const;
+
+  using Observer = std::function<void(const geometry_msgs::TransformStamped&)>;
+  // Called on the listener's thread for each non-static transform accepted, before the buffer
+  // holds it; an empty function removes it. When this returns, the previous observer is no
+  // longer running.
+  void setObserver(Observer observer);
 
  private:
   // Member callbacks taking the event keep the connection header (the publisher's name).
@@ -51,6 +62,7 @@ class GuardedTfListener {
   ros::Time last_now_;
   std::map<std::string, ros::WallTime> last_warned_;  // per child frame
   unsigned long dropped_ = 0;
+  Observer observer_;
 };
 
 }  // namespace mbot_ros_common

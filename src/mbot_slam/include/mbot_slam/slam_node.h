@@ -16,6 +16,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "mbot_core/slam/pose_graph_live.h"
@@ -52,7 +53,9 @@ class SlamNode {
   void publishMap(bool force);
   // Untrusted time: the clock jumping back restarts SLAM.
   void checkClock(const ros::Time& now);
-  // Polls the newest odometry tf: a gap or jump in it is a discontinuity for the pipeline.
+  // Each odometry tf sample (tf listener thread): a gap or jump before it is a discontinuity.
+  void onOdomSample(const geometry_msgs::TransformStamped& t);
+  // Hands a discontinuity onOdomSample found to the pipeline (before it processes scans).
   void watchOdometry();
   // Restarts: resume once from this roscore run's state file; save it now and then.
   void setUpState();
@@ -79,6 +82,17 @@ class SlamNode {
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
   tf2_ros::Buffer tf_buffer_;
+  // The odometry stream, watched sample by sample on the tf listener's thread (onOdomSample):
+  // a discontinuity found there waits in pending_odom_break_ for watchOdometry(). Declared
+  // before the listener, whose thread uses them until it is destroyed.
+  std::mutex odom_mutex_;
+  mbot::slam::OdometryWatch odom_watch_;
+  struct OdomBreak {
+    bool pending = false;
+    double up_to_s = 0.0;  // the newest sample's stamp when it was found
+    double gap_s = 0.0;    // how long the motion went unmeasured
+    std::string why;
+  } pending_odom_break_;
   mbot_ros_common::GuardedTfListener tf_listener_;  // drops far-future tf before the buffer
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   SlamPipeline pipeline_;
@@ -95,7 +109,6 @@ class SlamNode {
   nav_msgs::OccupancyGrid published_map_;  // the last /map, also static_map's answer
   ros::WallTime last_map_publish_;
   mbot::slam::ClockWatch clock_watch_;
-  mbot::slam::OdometryWatch odom_watch_;
   uint64_t scans_refused_ = 0;
   uint64_t queue_drops_logged_ = 0;
   std::string run_id_;

@@ -90,14 +90,16 @@ struct OdometryJumpOptions {
 bool isOdometryJump(const OdometryJumpOptions& options, double t0_s, const geometry::Pose2D& p0,
                     double t1_s, const geometry::Pose2D& p1, std::string* why);
 
-// Watches the newest sample of the odometry stream (e.g. the latest odom -> base_link tf, polled
-// faster than it is published) for discontinuities: time going back, a silence longer than
-// max_gap_s, or a step faster than the robot can move (isOdometryJump).
+// Watches the odometry stream sample by sample (every odom -> base_link tf as it arrives: a poll
+// of the newest one cannot tell a silence of the odometry from a stall of the poller) for
+// discontinuities: time going back by more than max_gap_s, a silence longer than max_gap_s, or
+// a step faster than the robot can move (isOdometryJump). A sample at most max_gap_s older than
+// the newest is late, not a break: ignored.
 class OdometryWatch {
  public:
   explicit OdometryWatch(const OdometryJumpOptions& options) : options_(options) {}
-  // The newest sample. True (with *why) when the stream was discontinuous since the previous
-  // sample; the same sample again is no news (false).
+  // The next sample. True (with *why) when the stream was discontinuous since the newest one
+  // before it; the same sample again, or a late one, is no news (false).
   bool discontinuity(double stamp_s, const geometry::Pose2D& pose, std::string* why);
   void reset() { have_ = false; }
   // The time between the two samples of the last discontinuity (how long the motion went
