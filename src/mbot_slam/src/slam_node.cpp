@@ -35,6 +35,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 
 #include "mbot_core/common/map_io.h"
 #include "mbot_core/geometry/angles.h"
@@ -232,6 +233,7 @@ void SlamNode::checkClock(const ros::Time& now) {
     std::lock_guard<std::mutex> lock(odom_mutex_);
     odom_watch_.reset();
     pending_odom_break_ = OdomBreak{};
+    odom_seen_until_s_ = -1.0;
   }
   pipeline_.slam().reset();
   restartGraph(nullptr);
@@ -347,6 +349,7 @@ void SlamNode::onOdomSample(const geometry_msgs::TransformStamped& t) {
   const Pose2D pose{t.transform.translation.x, t.transform.translation.y,
                     yawOf(t.transform.rotation)};
   std::lock_guard<std::mutex> lock(odom_mutex_);
+  odom_seen_until_s_ = std::max(odom_seen_until_s_, t.header.stamp.toSec());
   std::string why;
   if (!odom_watch_.discontinuity(t.header.stamp.toSec(), pose, &why)) return;
   OdomBreak& b = pending_odom_break_;
@@ -357,14 +360,20 @@ void SlamNode::onOdomSample(const geometry_msgs::TransformStamped& t) {
 }
 
 void SlamNode::watchOdometry() {
-  // onOdomSample runs before a sample enters the buffer: a scan that needs the sample after a
-  // break cannot be processed before the break is handed over here.
+  // onOdomSample sees each sample before it enters the buffer. The pipeline processes only
+  // scans up to the newest sample watched when the break (if any) was taken here: a scan
+  // interpolated from a sample after a break cannot be processed before the break is handed on.
   OdomBreak b;
+  double seen_until_s = 0.0;
   {
     std::lock_guard<std::mutex> lock(odom_mutex_);
     b = pending_odom_break_;
     pending_odom_break_ = OdomBreak{};
+    seen_until_s = odom_seen_until_s_;
   }
+  // No dynamic sample yet (none since a clock reset, or a static odom -> base_link): no gate.
+  pipeline_.setOdometryVettedUntil(seen_until_s < 0.0 ? std::numeric_limits<double>::infinity()
+                                                      : seen_until_s);
   if (!b.pending) return;
   ROS_WARN(
       "mbot_slam: %s -> %s discontinuous: %s; scans up to %.3f s dropped, the next one "

@@ -14,6 +14,13 @@ namespace {
 constexpr double kHistoryStepS = 0.01;  // odometry samples along a sweep for de-skew
 constexpr double kMaxRebaseStdXyM = 0.5;
 
+// The newest ray's time: the scan's reference time, when its odometry must be there.
+double referenceTime(const sensor_msgs::LaserScan& scan) {
+  return scan.header.stamp.toSec() +
+         std::max(0.0, (static_cast<double>(scan.ranges.size()) - 1.0) *
+                           (std::isfinite(scan.time_increment) ? scan.time_increment : 0.0));
+}
+
 ros::Time toRosTime(double t_s) {
   ros::Time t;
   t.fromSec(std::max(0.0, t_s));
@@ -127,10 +134,7 @@ bool SlamPipeline::lookupOdom(double t_s, mbot::geometry::Pose2D* pose) const {
 
 SlamPipeline::Readiness SlamPipeline::check(const sensor_msgs::LaserScan& scan, double newest_s,
                                             std::string* reason) const {
-  const double stamp = scan.header.stamp.toSec();
-  const double t_ref =
-      stamp + std::max(0.0, (static_cast<double>(scan.ranges.size()) - 1.0) *
-                                (std::isfinite(scan.time_increment) ? scan.time_increment : 0.0));
+  const double t_ref = referenceTime(scan);
   std::string error;
   if (tf_->canTransform(options_.odom_frame, options_.base_frame, toRosTime(t_ref), &error)) {
     return Readiness::kReady;
@@ -160,6 +164,7 @@ void SlamPipeline::process(double now_s, bool flush,
     } else {
       std::string reason;
       const Readiness r = check(scan, flush ? 1e300 : now_s, &reason);
+      if (r == Readiness::kReady && !flush && referenceTime(scan) > odom_vetted_until_s_) return;
       if (r == Readiness::kWait) return;
       if (r == Readiness::kDrop) {
         outcome.frame_id = scan.header.frame_id;

@@ -197,6 +197,38 @@ TEST(SlamPipeline, ScansWaitForOdometryThenAreDroppedWithAReason) {
   EXPECT_NE(outcomes[3].dropped_reason.find("no usable ray"), std::string::npos);
 }
 
+TEST(SlamPipeline, ScansWaitForTheOdometryTheNodeHasWatched) {
+  // tf holds odometry past the scan, but the node's watch has only seen it up to 9.9 s (the
+  // sample that may follow a break is not vetted yet): the scan waits, is not dropped, and runs
+  // once the watch has caught up; flush ignores the gate.
+  Rig rig;
+  rig.mount(0.0, false);
+  rig.odom(9.5);
+  rig.odom(10.5);
+  mbot_slam::SlamPipeline pipeline(mappingOptions(), &rig.tf);
+  std::vector<mbot_slam::ScanOutcome> outcomes;
+  auto collect = [&](const mbot_slam::ScanOutcome& o) { outcomes.push_back(o); };
+  pipeline.setOdometryVettedUntil(9.9);
+  pipeline.addScan(wallScan(0.0, false, false, 181), kNoClock);  // stamp 10
+  pipeline.process(11.0, false, collect);
+  EXPECT_TRUE(outcomes.empty());
+  pipeline.process(12.0, false, collect);  // past scan_wait_s: still waiting, not dropped
+  EXPECT_TRUE(outcomes.empty());
+  EXPECT_EQ(pipeline.queued(), 1u);
+  pipeline.setOdometryVettedUntil(10.5);
+  pipeline.process(12.0, false, collect);
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_TRUE(outcomes[0].processed) << outcomes[0].dropped_reason;
+
+  sensor_msgs::LaserScan next = wallScan(0.0, false, false, 181);
+  next.header.stamp.fromSec(10.4);
+  pipeline.addScan(next, kNoClock);
+  pipeline.setOdometryVettedUntil(10.0);
+  pipeline.process(12.0, true, collect);
+  ASSERT_EQ(outcomes.size(), 2u);
+  EXPECT_TRUE(outcomes[1].processed) << outcomes[1].dropped_reason;
+}
+
 TEST(SlamPipeline, UntrustedScanTimingNeverStallsTheQueue) {
   Rig rig;
   rig.mount(0.0, false);

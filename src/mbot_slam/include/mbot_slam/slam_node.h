@@ -93,6 +93,7 @@ class SlamNode {
     double gap_s = 0.0;    // how long the motion went unmeasured
     std::string why;
   } pending_odom_break_;
+  double odom_seen_until_s_ = -1.0;  // the newest odometry sample onOdomSample has watched
   mbot_ros_common::GuardedTfListener tf_listener_;  // drops far-future tf before the buffer
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   SlamPipeline pipeline_;

@@ -16,6 +16,7 @@
 
 #include <deque>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -62,6 +63,10 @@ class SlamPipeline {
   // gap_s: how long the motion went unmeasured; the rebased cloud is spread for what the robot
   // can do in that time (odom_rebase_speed_m_s, odom_rebase_rate_rad_s).
   void markOdometryDiscontinuity(double up_to_s, double gap_s, const std::string& reason);
+  // Scans whose newest ray is later than this wait (not dropped while their odometry is in tf;
+  // flush ignores it): the node's odometry watch has not yet seen the samples they would be
+  // interpolated from. +inf (the default, offline): no gate.
+  void setOdometryVettedUntil(double t_s) { odom_vetted_until_s_ = t_s; }
   uint64_t droppedFromQueue() const { return dropped_from_queue_; }
   // Processes the queued scans, oldest first, whose odometry is available; a scan still waiting
   // after now_s - its newest ray > scan_wait_s is dropped. With flush, every queued scan is
@@ -96,6 +101,7 @@ class SlamPipeline {
   double discontinuity_gap_s_ = 0.0;
   void rebase(double gap_s);
   double discontinuity_until_s_ = -1.0;
+  double odom_vetted_until_s_ = std::numeric_limits<double>::infinity();
   std::string discontinuity_reason_;
   bool have_last_odom_ = false;
   double last_odom_t_s_ = 0.0;
