@@ -340,10 +340,13 @@ void SlamNode::maybeSaveState() {
 }
 
 void SlamNode::onOdomSample(const geometry_msgs::TransformStamped& t) {
-  // tf frame names may carry a leading '/' (tf1 style); tf2 ignores it.
-  const auto bare = [](const std::string& f) { return f.empty() || f[0] != '/' ? f : f.substr(1); };
-  if (bare(t.header.frame_id) != bare(options_.odom_frame) ||
-      bare(t.child_frame_id) != bare(options_.base_frame)) {
+  // A name in tf may carry a leading '/' (tf1 style; tf2 ignores it); ours cannot (finalize()).
+  // No copy: this runs for every transform on /tf.
+  const auto is = [](const std::string& name, const std::string& frame) {
+    return name == frame || (name.size() == frame.size() + 1 && name[0] == '/' &&
+                             name.compare(1, std::string::npos, frame) == 0);
+  };
+  if (!is(t.header.frame_id, options_.odom_frame) || !is(t.child_frame_id, options_.base_frame)) {
     return;
   }
   const Pose2D pose{t.transform.translation.x, t.transform.translation.y,

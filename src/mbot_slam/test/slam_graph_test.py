@@ -155,8 +155,9 @@ class SlamGraphTest(unittest.TestCase):
 
     def test_graph_map_pose_and_fold(self):
         # 0. A stall of the node (0.25 s wall, 0.75 s of the bag) is not a gap in the odometry.
-        # (Not longer: the player's outgoing queue, 100 messages, holds about 0.8 s of the
-        # bag's /tf at 3x; what it drops beyond that is a gap in what the node receives.)
+        # (Not longer: the player's outgoing queue holds 100 messages, 0.28 s of the bag's /tf at
+        # 3x, plus what the socket buffers take; a 1 s stall lost samples there, a real gap in
+        # what the node receives.)
         wait_wall(lambda: self.latest_graph() is not None and
                   len(by_ns(self.latest_graph())['keyframes'].points) >= 20, 60, '20 keyframes')
         pid = slam_pid()
