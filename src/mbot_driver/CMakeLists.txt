@@ -28,6 +28,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(mbot_driver_conversion_test test/msg_conversion_test.cpp)
   target_link_libraries(mbot_driver_conversion_test mbot_driver_lib gtest_main)
   add_rostest(test/driver.test)
+  add_rostest(test/driver_sim_time.test)
   # Our own firmware core behind a pty, for the firmware-in-the-loop rostest.
   add_executable(firmware_pico test/firmware_pico.cpp)
   target_link_libraries(firmware_pico mbot_fw_core)

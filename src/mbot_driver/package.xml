@@ -17,5 +17,6 @@
   <depend>mbot_ros_common</depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
   <test_depend>gtest</test_depend>
 </package>

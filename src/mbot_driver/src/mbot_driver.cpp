@@ -85,9 +85,13 @@ void MbotDriver::readerLoop() {
         ++reconnects_;
       }
       connected_ = true;
-      // Start the heartbeat at once instead of waiting for the next timer tick.
-      const mbot_timestamp_t sync{toUtime(ros::Time::now())};
-      send(MBOT_TOPIC_TIMESYNC, &sync, sizeof(sync));
+      // Start the heartbeat at once instead of waiting for the next timer tick (not before the
+      // node has a clock: see onFrame).
+      const ros::Time now = ros::Time::now();
+      if (!now.isZero()) {
+        const mbot_timestamp_t sync{toUtime(now)};
+        send(MBOT_TOPIC_TIMESYNC, &sync, sizeof(sync));
+      }
     }
     // Only this thread opens and closes the port, so it may wait in poll() without the lock;
     // writers take the lock so a write never races a close.
@@ -128,6 +132,17 @@ ros::Time MbotDriver::stampFor(Stream stream, int64_t pico_utime) {
 void MbotDriver::onFrame(const mbot_frame_t& frame) {
   last_frame_wall_ = ros::WallTime::now();
   have_frame_ = true;
+  // With use_sim_time, ROS time is 0 until the node's first /clock message (a respawned driver:
+  // a few hundred ms). A frame stamped then would carry the Pico's unsynchronised clock, seconds
+  // or minutes before the rest of the robot's data (the odometry restarted its integrators and
+  // mbot_slam saw its odometry jump back), so it is dropped: the encoder counts are cumulative,
+  // the next frame carries the motion.
+  if (ros::Time::now().isZero()) {
+    ROS_WARN_ONCE(
+        "mbot_driver: no ROS clock yet (use_sim_time, no /clock received): Pico frames "
+        "are dropped until there is one");
+    return;
+  }
   switch (frame.topic) {
     case MBOT_TOPIC_ENCODERS: {
       mbot_encoders_t m;
@@ -279,6 +294,7 @@ void MbotDriver::onMotorPwmCmd(const mbot_msgs::MotorPwm& msg) {
 void MbotDriver::onHeartbeat(const ros::TimerEvent&) {
   if (!connected_) return;
   const ros::Time now = ros::Time::now();
+  if (now.isZero()) return;  // no clock yet (see onFrame)
   const mbot_timestamp_t sync{toUtime(now)};
   send(MBOT_TOPIC_TIMESYNC, &sync, sizeof(sync));
   bool stop;
