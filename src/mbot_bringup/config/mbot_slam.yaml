@@ -56,7 +56,10 @@ odom_max_gap_s: 0.2         # odometry tf silent longer than this (a restarted n
 odom_rebase_std_xy_m: 0.1   # after a discontinuity (the robot moved unmeasured): cloud spread,
 odom_rebase_std_theta_rad: 0.1
 odom_rebase_speed_m_s: 0.5  # ... at least half of what the robot can move and turn during the
-odom_rebase_rate_rad_s: 3.0 #   silence (navigation drives at most 0.25 m/s and 2 rad/s)
+odom_rebase_rate_rad_s: 3.0 #   silence (navigation drives at most 0.25 m/s and 2 rad/s); when the
+                            #   odometry's step across it is within these speeds (it may have gone on
+                            #   measuring: a respawned driver), half the cloud follows that step,
+                            #   spread by odom_rebase_std_*; the rest is drawn on free space
 relocalize_scans: 8         #   then this many scans localize only (no mapping), moving or not
 # Restarts (roslaunch respawn): map, pose and map -> odom saved atomically every
 # state_save_period_s (0 = never) to <state_dir>/<run_id>.state ("" = ~/.ros/mbot_slam); a

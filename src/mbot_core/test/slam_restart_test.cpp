@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <random>
 
+#include "mbot_core/geometry/angles.h"
 #include "mbot_core/geometry/pose2d.h"
+#include "mbot_core/slam/sensor_model.h"
 #include "mbot_core/slam/slam_state.h"
 #include "mbot_core/slam/slam_system.h"
 #include "mcl_test_worlds.h"
@@ -235,6 +237,61 @@ TEST(SlamRestart, MotionLostDuringAnOdometryOutageIsRecoveredStandingStill) {
   const mbot::slam::SlamUpdate after =
       slam.update({0, 0, 0}, mcl_test::simulateScan(world, truth, &rng, 0.01));
   EXPECT_TRUE(after.mapped);
+}
+
+}  // namespace
+
+namespace {
+
+// The cloud a rebase draws, as the next scan sees it: a scan of no-return rays weighs nothing,
+// so the particles are where the rebase put them (and its relocalization roughened them).
+mbot::slam::ParticleVector rebasedCloud(double followed_share, const Pose2D& start,
+                                        const Pose2D& odom_after) {
+  const mbot::common::OccupancyMap room = mcl_test::asymmetricRoom();
+  const mbot::sim::World world(room);
+  SlamSystemOptions o = roomOptions(SlamMode::kLocalization);
+  o.initial_pose = start;
+  o.filter.num_particles = 1000;
+  SlamSystem slam(o, 3);
+  std::string error;
+  EXPECT_TRUE(slam.setKnownMap(room, &error)) << error;
+  slam.update({0, 0, 0}, mcl_test::simulateScan(world, start));  // standing: the pose stays
+  slam.rebaseOdometry(0.33, 1.95, 8, followed_share, 0.05, 0.05);
+  slam.update(odom_after, mcl_test::simulateScan(world, start, nullptr, 0.0, 360, 0.01));
+  return slam.particles();
+}
+
+TEST(SlamRestart, HalfTheRebasedCloudFollowsTheOdometryTheRestStaysOnFreeSpace) {
+  // 0.25 m from the room's west wall (inner face at x = 0.05); the odometry measured 0.6 m east
+  // and 0.5 rad left across the silence.
+  const Pose2D start{0.3, 1.5, 0.0};
+  const Pose2D followed = compose(start, {0.6, 0.0, 0.5});
+  const mbot::common::OccupancyMap room = mcl_test::asymmetricRoom();
+  auto free = [&](const Pose2D& p) {
+    const int col = static_cast<int>(std::floor(p.x / room.resolution_m));
+    const int row = static_cast<int>(std::floor(p.y / room.resolution_m));
+    return col >= 0 && row >= 0 && col < room.width && row < room.height &&
+           room.at(col, row) == mbot::common::kFreeCell;
+  };
+  for (const double share : {0.5, 0.0}) {
+    const mbot::slam::ParticleVector cloud = rebasedCloud(share, start, {0.6, 0.0, 0.5});
+    ASSERT_EQ(cloud.size(), 1000u);
+    int near_followed = 0, on_free = 0;
+    for (const auto& p : cloud) {
+      const bool near = std::hypot(p.pose.x - followed.x, p.pose.y - followed.y) < 0.2 &&
+                        std::abs(mbot::geometry::wrapAngle(p.pose.theta - followed.theta)) < 0.2;
+      near_followed += near;
+      on_free += free(p.pose);
+    }
+    if (share > 0.0) {
+      EXPECT_GE(near_followed, 490);  // 500 drawn there (std 0.05, roughened by 0.05)
+    } else {
+      EXPECT_LE(near_followed, 40);  // only the wide cloud's tail reaches it
+    }
+    // Without the free-space draw, a fifth of the wide cloud would be west of the wall
+    // (0.25 m at std 0.33 m); roughening may push a few of the others a cell into it.
+    EXPECT_GE(on_free, 980) << "share " << share;
+  }
 }
 
 }  // namespace

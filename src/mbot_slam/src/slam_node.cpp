@@ -395,8 +395,12 @@ void SlamNode::onOutcome(const ScanOutcome& o) {
   if (o.odometry_jump) {
     ROS_WARN_THROTTLE(kLogThrottleS,
                       "mbot_slam: %s: a restarted odometry node or a glitch; the estimate is "
-                      "kept and map -> odom absorbs the jump",
-                      o.odometry_jump_reason.c_str());
+                      "kept and map -> odom absorbs the jump%s",
+                      o.odometry_jump_reason.c_str(),
+                      o.odometry_step_followed
+                          ? " (half the cloud follows the odometry's step: it may have gone on "
+                            "measuring)"
+                          : "");
   }
   if (!o.processed) {
     ROS_WARN_THROTTLE(kLogThrottleS, "mbot_slam: scan at %.3f s (frame '%s') skipped: %s",

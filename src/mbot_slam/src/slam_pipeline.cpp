@@ -13,6 +13,8 @@ namespace {
 
 constexpr double kHistoryStepS = 0.01;  // odometry samples along a sweep for de-skew
 constexpr double kMaxRebaseStdXyM = 0.5;
+// The share of a rebased cloud that follows a reachable odometry step (rebaseOdometry).
+constexpr double kFollowedShare = 0.5;
 
 // The newest ray's time: the scan's reference time, when its odometry must be there.
 double referenceTime(const sensor_msgs::LaserScan& scan) {
@@ -90,14 +92,25 @@ void SlamPipeline::markOdometryDiscontinuity(double up_to_s, double gap_s,
   rebase_next_ = true;
 }
 
-void SlamPipeline::rebase(double gap_s) {
+bool SlamPipeline::rebase(double gap_s, double t_ref, const mbot::geometry::Pose2D& odom) {
   // 2 sigma = what the robot can move and turn unmeasured in gap_s (at least the fixed floor).
   const double std_xy = std::min(
       kMaxRebaseStdXyM,
       std::max(options_.odom_rebase_std_xy_m, 0.5 * options_.odom_rebase_speed_m_s * gap_s));
   const double std_theta = std::min(M_PI, std::max(options_.odom_rebase_std_theta_rad,
                                                    0.5 * options_.odom_rebase_rate_rad_s * gap_s));
-  slam_.rebaseOdometry(std_xy, std_theta, options_.relocalize_scans);
+  // The odometry's step across the break is one the robot can make in that time: it may have
+  // been measured (a respawned driver, a stalled odometry), so half the cloud follows it.
+  mbot::slam::OdometryJumpOptions reach = options_.odom_jump;
+  reach.max_speed_m_s = options_.odom_rebase_speed_m_s;
+  reach.max_rate_rad_s = options_.odom_rebase_rate_rad_s;
+  const bool reachable =
+      have_last_odom_ && t_ref > last_odom_t_s_ &&
+      !mbot::slam::isOdometryJump(reach, last_odom_t_s_, last_odom_, t_ref, odom, nullptr);
+  slam_.rebaseOdometry(std_xy, std_theta, options_.relocalize_scans,
+                       reachable ? kFollowedShare : 0.0, options_.odom_rebase_std_xy_m,
+                       options_.odom_rebase_std_theta_rad);
+  return reachable;
 }
 
 bool SlamPipeline::lookupMount(const std::string& frame_id, geometry_msgs::Transform* mount,
@@ -220,12 +233,12 @@ ScanOutcome SlamPipeline::run(const sensor_msgs::LaserScan& msg) {
     rebase_next_ = false;
     out.odometry_jump = true;
     out.odometry_jump_reason = discontinuity_reason_;
-    rebase(discontinuity_gap_s_);
+    out.odometry_step_followed = rebase(discontinuity_gap_s_, t_ref, out.odom);
   } else if (have_last_odom_ &&
              mbot::slam::isOdometryJump(options_.odom_jump, last_odom_t_s_, last_odom_, t_ref,
                                         out.odom, &out.odometry_jump_reason)) {
     out.odometry_jump = true;
-    rebase(t_ref - last_odom_t_s_);
+    out.odometry_step_followed = rebase(t_ref - last_odom_t_s_, t_ref, out.odom);
   }
   have_last_odom_ = true;
   last_odom_t_s_ = t_ref;

@@ -301,6 +301,46 @@ TEST(SlamPipeline, ARestartedOdometryIsRebasedNotFollowed) {
   EXPECT_NEAR(outcomes.back().update.pose.x, 0.2 * (last_t - 9.5), 0.03);
 }
 
+TEST(SlamPipeline, AfterASilenceAReachableOdometryStepIsFollowed) {
+  // The robot drives at 0.2 m/s along a wall; the odometry falls silent at t = 10.5 for 1.3 s (the
+  // node marks the break, as its watch does) and resumes having measured the motion (0.26 m: a step
+  // the robot can make in 1.3 s at odom_rebase_speed_m_s 0.5), or 1.5 m further on (one it cannot).
+  // SlamRestart's HalfTheRebasedCloudFollowsTheOdometryTheRestStaysOnFreeSpace (mbot_core) checks
+  // the cloud.
+  for (const double extra_m : {0.0, 1.5}) {
+    Rig rig;
+    rig.mount(0.0, false);
+    auto odom_y = [&](double t) { return 0.2 * (t - 9.0) + (t > 11.0 ? extra_m : 0.0); };
+    for (double t = 9.0; t < 10.5; t += 0.01) {
+      rig.tf.setTransform(transform("odom", "base_link", t, 0.0, odom_y(t), 0.0, 0.0), "test");
+    }
+    mbot_slam::SlamNodeOptions o = mappingOptions();
+    o.mode = "slam";
+    ASSERT_EQ(o.finalize(), "");
+    mbot_slam::SlamPipeline pipeline(o, &rig.tf);
+    std::vector<mbot_slam::ScanOutcome> outcomes;
+    auto collect = [&](const mbot_slam::ScanOutcome& out) { outcomes.push_back(out); };
+    auto scanAt = [&](double t) {
+      sensor_msgs::LaserScan s = wallScan(0.0, false, false, 181);
+      s.header.stamp.fromSec(t);
+      ASSERT_TRUE(pipeline.addScan(s, t + 0.05).accepted());
+      pipeline.process(t + 0.3, false, collect);
+    };
+    for (double t = 9.5; t < 10.45; t += 0.125) scanAt(t);
+    ASSERT_FALSE(outcomes.empty());
+    for (double t = 11.8; t < 12.5; t += 0.01) {
+      rig.tf.setTransform(transform("odom", "base_link", t, 0.0, odom_y(t), 0.0, 0.0), "test");
+    }
+    pipeline.markOdometryDiscontinuity(11.8, 1.3, "no odometry for 1.3 s");
+    outcomes.clear();
+    scanAt(11.9);
+    ASSERT_EQ(outcomes.size(), 1u);
+    ASSERT_TRUE(outcomes[0].processed) << outcomes[0].dropped_reason;
+    EXPECT_TRUE(outcomes[0].odometry_jump);
+    EXPECT_EQ(outcomes[0].odometry_step_followed, extra_m == 0.0) << "extra " << extra_m;
+  }
+}
+
 TEST(SlamParams, TextValuesAreCheckedAndNamed) {
   mbot_slam::SlamNodeOptions o;
   std::string error;

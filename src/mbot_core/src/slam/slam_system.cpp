@@ -242,11 +242,22 @@ bool SlamSystem::relocalizeStep() {
   constexpr double kFloorXyM = 0.005, kFloorThetaRad = 0.005;
   const double sxy = std::max(kFloorXyM, r.std_xy_m * share);
   const double sth = std::max(kFloorThetaRad, r.std_theta_rad * share);
+  // Roughening does not push a particle off the free space (see spreadRebasedCloud): a moved
+  // sample off it is drawn again a few times, then the particle stays where it was.
+  constexpr int kFreeSpaceTries = 5;
   ParticleVector particles = filter_->particles();
   std::mt19937_64& rng = filter_->rng();
   for (Particle& p : particles) {
-    p.pose.x += sxy * common::gaussian(rng);
-    p.pose.y += sxy * common::gaussian(rng);
+    const bool was_free = onFreeSpace(p.pose.x, p.pose.y);
+    for (int attempt = 0; attempt < kFreeSpaceTries; ++attempt) {
+      const double x = p.pose.x + sxy * common::gaussian(rng);
+      const double y = p.pose.y + sxy * common::gaussian(rng);
+      if (!was_free || onFreeSpace(x, y)) {
+        p.pose.x = x;
+        p.pose.y = y;
+        break;
+      }
+    }
     p.pose.theta = geometry::wrapAngle(p.pose.theta + sth * common::gaussian(rng));
   }
   filter_->setParticles(particles);  // also re-arms the forced (motion-free) update
@@ -323,11 +334,69 @@ bool SlamSystem::restore(const SlamSnapshot& s, double std_xy_m, double std_thet
 }
 
 void SlamSystem::rebaseOdometry(double std_xy_m, double std_theta_rad, int relocalize_scans) {
+  rebaseOdometry(std_xy_m, std_theta_rad, relocalize_scans, 0.0, 0.0, 0.0);
+}
+
+void SlamSystem::rebaseOdometry(double std_xy_m, double std_theta_rad, int relocalize_scans,
+                                double followed_share, double followed_std_xy_m,
+                                double followed_std_theta_rad) {
   // A restore still pending already takes the next odometry as its reference: keep it.
-  if (reanchor_.kind == Reanchor::Kind::kNone) reanchor_.kind = Reanchor::Kind::kRebase;
+  const bool first = reanchor_.kind == Reanchor::Kind::kNone;
+  if (first) reanchor_.kind = Reanchor::Kind::kRebase;
   reanchor_.std_xy_m = std::max(reanchor_.std_xy_m, nonNegative(std_xy_m));
   reanchor_.std_theta_rad = std::max(reanchor_.std_theta_rad, nonNegative(std_theta_rad));
   reanchor_.relocalize_scans = std::max(reanchor_.relocalize_scans, std::max(0, relocalize_scans));
+  // Two breaks before one scan: the odometry's step spans both, so it is followed only if each
+  // break allowed it.
+  const double share = std::isfinite(followed_share) ? std::clamp(followed_share, 0.0, 1.0) : 0.0;
+  reanchor_.followed_share = first ? share : std::min(reanchor_.followed_share, share);
+  reanchor_.followed_std_xy_m = nonNegative(followed_std_xy_m);
+  reanchor_.followed_std_theta_rad = nonNegative(followed_std_theta_rad);
+}
+
+bool SlamSystem::onFreeSpace(double x_m, double y_m) const {
+  if (have_known_map_) {
+    const common::OccupancyMap& m = known_map_;
+    const double c = std::cos(m.origin_yaw_rad), s = std::sin(m.origin_yaw_rad);
+    const double dx = x_m - m.origin_x_m, dy = y_m - m.origin_y_m;
+    const double u = (c * dx + s * dy) / m.resolution_m;
+    const double v = (-s * dx + c * dy) / m.resolution_m;
+    if (!(u >= 0.0 && v >= 0.0 && u < m.width && v < m.height)) return false;
+    const int8_t cell = m.at(static_cast<int>(u), static_cast<int>(v));
+    return cell >= 0 && cell < 50;
+  }
+  if (!grid_) return true;
+  int col = 0, row = 0;
+  return grid_->worldToCell(x_m, y_m, &col, &row) && grid_->observed(col, row) &&
+         grid_->at(col, row) < 0.0f;
+}
+
+void SlamSystem::spreadRebasedCloud(const geometry::Pose2D& followed, double followed_share,
+                                    const Reanchor& r) {
+  // Around the estimate, on the free space of the map: a sample beyond a wall or in unknown
+  // space can score better than the truth (the likelihood fields only reward endpoints on
+  // walls), and a wide spread draws many. A sample is drawn again a few times before it is
+  // kept off the free space (a map with little free space yet).
+  constexpr int kFreeSpaceTries = 20;
+  ParticleVector particles = filter_->particles();
+  std::mt19937_64& rng = filter_->rng();
+  const size_t n_followed = static_cast<size_t>(std::lround(followed_share * particles.size()));
+  const double w = 1.0 / static_cast<double>(particles.size());
+  for (size_t i = 0; i < particles.size(); ++i) {
+    Particle& p = particles[i];
+    const bool follows = i < n_followed;
+    const geometry::Pose2D& mean = follows ? followed : pose_;
+    const double sxy = follows ? r.followed_std_xy_m : r.std_xy_m;
+    const double sth = follows ? r.followed_std_theta_rad : r.std_theta_rad;
+    for (int attempt = 0; attempt < kFreeSpaceTries; ++attempt) {
+      p.pose.x = mean.x + sxy * common::gaussian(rng);
+      p.pose.y = mean.y + sxy * common::gaussian(rng);
+      if (follows || onFreeSpace(p.pose.x, p.pose.y)) break;
+    }
+    p.pose.theta = geometry::wrapAngle(mean.theta + sth * common::gaussian(rng));
+    p.weight = w;
+  }
+  filter_->setParticles(particles);
 }
 
 bool SlamSystem::initializeGlobal() {
@@ -386,14 +455,25 @@ SlamUpdate SlamSystem::update(const geometry::Pose2D& odom, const common::LaserR
     const bool restore = r.kind == Reanchor::Kind::kRestore;
     if (restore) pose_ = geometry::compose(map_to_odom_, odom);
     filter_->actionModel().reset();
-    if (restore ||
-        (options_.mode != SlamMode::kMapping && (r.std_xy_m > 0.0 || r.std_theta_rad > 0.0))) {
+    const bool spread =
+        options_.mode != SlamMode::kMapping && (r.std_xy_m > 0.0 || r.std_theta_rad > 0.0);
+    const bool follow = !restore && spread && r.followed_share > 0.0 && have_last_odom_;
+    if (restore) {
       filter_->initializeAroundPose(pose_, r.std_xy_m, r.std_xy_m, r.std_theta_rad);
+    } else if (spread) {
+      // The odometry's own account of the break, from the estimate at the last scan.
+      const geometry::Pose2D followed =
+          follow ? geometry::compose(pose_, geometry::between(last_odom_, odom)) : pose_;
+      spreadRebasedCloud(followed, follow ? r.followed_share : 0.0, r);
     }
     first_odom_ = odom;
     mapping_origin_ = pose_;
     have_first_odom_ = true;
-    startRelocalizing(r.relocalize_scans, r.std_xy_m, r.std_theta_rad);
+    if (follow) {
+      startRelocalizing(r.relocalize_scans, r.followed_std_xy_m, r.followed_std_theta_rad);
+    } else {
+      startRelocalizing(r.relocalize_scans, r.std_xy_m, r.std_theta_rad);
+    }
   }
   const bool relocalizing = relocalizeStep();
 
@@ -418,6 +498,7 @@ SlamUpdate SlamSystem::update(const geometry::Pose2D& odom, const common::LaserR
   }
   map_to_odom_ = geometry::compose(pose_, geometry::inverse(odom));
   last_odom_ = odom;
+  have_last_odom_ = true;
   out.pose = pose_;
 
   if (grid_ && !relocalizing) {

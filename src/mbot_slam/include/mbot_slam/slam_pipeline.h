@@ -32,6 +32,9 @@ struct ScanOutcome {
   bool processed = false;
   bool odometry_jump = false;  // the odometry jumped before this scan: rebased (reason below)
   std::string odometry_jump_reason;
+  // The odometry's step across the jump is one the robot can make in that time
+  // (odom_rebase_speed_m_s, odom_rebase_rate_rad_s): half the rebased cloud follows it.
+  bool odometry_step_followed = false;
   std::string dropped_reason;  // when not processed
   std::string frame_id;
   double stamp_s = 0.0;         // the reference time (newest ray)
@@ -61,7 +64,9 @@ class SlamPipeline {
   // restarted odometry node, a stall): scans whose first ray is not later are dropped (tf
   // would interpolate them across the break), and the next scan rebases the SLAM odometry.
   // gap_s: how long the motion went unmeasured; the rebased cloud is spread for what the robot
-  // can do in that time (odom_rebase_speed_m_s, odom_rebase_rate_rad_s).
+  // can do in that time (odom_rebase_speed_m_s, odom_rebase_rate_rad_s). When the odometry's
+  // step across it is one the robot can make in that time, half the cloud follows that step
+  // instead (the odometry node may have measured it: a respawned driver, a stall).
   void markOdometryDiscontinuity(double up_to_s, double gap_s, const std::string& reason);
   // Scans whose newest ray is later than this wait (not dropped while their odometry is in tf;
   // flush ignores it): the node's odometry watch has not yet seen the samples they would be
@@ -99,7 +104,8 @@ class SlamPipeline {
   uint64_t dropped_from_queue_ = 0;
   bool rebase_next_ = false;
   double discontinuity_gap_s_ = 0.0;
-  void rebase(double gap_s);
+  // Returns whether half the cloud follows the odometry's step (ScanOutcome).
+  bool rebase(double gap_s, double t_ref, const mbot::geometry::Pose2D& odom);
   double discontinuity_until_s_ = -1.0;
   double odom_vetted_until_s_ = std::numeric_limits<double>::infinity();
   std::string discontinuity_reason_;

@@ -141,6 +141,16 @@ class SlamSystem {
   // next relocalize_scans scans are weighed against the map even when the robot stands still,
   // and not mapped, so the map is not drawn from a pose being corrected.
   void rebaseOdometry(double std_xy_m = 0.0, double std_theta_rad = 0.0, int relocalize_scans = 0);
+  // The same, when the odometry may have gone on measuring across the break (a silence whose
+  // step is one the robot can make: the odometry node ran on while its driver respawned, or it
+  // only stalled). Only the odometry knows which it was, so the cloud holds both hypotheses:
+  // followed_share of it follows the odometry's step from the last scan (spread by
+  // followed_std_xy_m / followed_std_theta_rad), the rest stays around the estimate as above. The
+  // scans then decide; relocalizing roughens by the followed spread, so the followed part is not
+  // blurred into the wide one. kMapping keeps the estimate, as above.
+  void rebaseOdometry(double std_xy_m, double std_theta_rad, int relocalize_scans,
+                      double followed_share, double followed_std_xy_m,
+                      double followed_std_theta_rad);
 
   // Changes the tunable parts live (dynamic_reconfigure): action and sensor models, filter,
   // mapper log odds, particle count. The mode, the grid geometry and the initial pose are
@@ -191,8 +201,9 @@ class SlamSystem {
   bool have_first_odom_ = false;
   geometry::Pose2D first_odom_;      // kMapping: odometry at the first scan (or last setPose)
   geometry::Pose2D mapping_origin_;  // kMapping: map pose of the robot at first_odom_
-  geometry::Pose2D last_odom_;       // odometry of the last scan
-  bool restored_map_ = false;        // the grid came from a snapshot
+  bool have_last_odom_ = false;
+  geometry::Pose2D last_odom_;  // odometry of the last scan
+  bool restored_map_ = false;   // the grid came from a snapshot
   // A new cloud and a relocalization, armed by restore() or rebaseOdometry() for the next scan
   // (whose odometry becomes the motion reference).
   struct Reanchor {
@@ -201,8 +212,18 @@ class SlamSystem {
     double std_xy_m = 0.0;
     double std_theta_rad = 0.0;
     int relocalize_scans = 0;
+    double followed_share = 0.0;  // kRebase: the part of the cloud that follows the odometry
+    double followed_std_xy_m = 0.0;
+    double followed_std_theta_rad = 0.0;
   };
   Reanchor reanchor_;
+  // The point is on the free space of the map (known map: a known free cell; grid: an observed
+  // cell of negative log odds); true without a map.
+  bool onFreeSpace(double x_m, double y_m) const;
+  // A rebase's cloud (rebaseOdometry): followed_share of it around `followed`, the rest around
+  // the estimate on the free space.
+  void spreadRebasedCloud(const geometry::Pose2D& followed, double followed_share,
+                          const Reanchor& r);
   // The relocalization under way: scans left of `total`, roughening spread at its start.
   struct Relocalization {
     int left = 0;
