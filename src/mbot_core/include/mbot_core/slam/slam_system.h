@@ -137,9 +137,11 @@ class SlamSystem {
   // The odometry jumped or went silent (a restarted odometry node, its frame back at 0): the
   // next scan's odometry becomes the reference without moving the estimate, so map -> odom
   // absorbs the jump instead of the pose. The robot may have moved while the odometry was
-  // silent: the cloud is spread by std_xy_m / std_theta_rad (kSlam / kLocalization) and the
-  // next relocalize_scans scans are weighed against the map even when the robot stands still,
-  // and not mapped, so the map is not drawn from a pose being corrected.
+  // silent: the cloud is spread by std_xy_m / std_theta_rad (kSlam / kLocalization), on the
+  // map's free space where it has some, and the next relocalize_scans scans are weighed against
+  // the map even when the robot stands still, and not mapped, so the map is not drawn from a
+  // pose being corrected. Relocalizing (here, after restore or setPose) roughens the cloud
+  // before each of those scans without pushing particles off the free space.
   void rebaseOdometry(double std_xy_m = 0.0, double std_theta_rad = 0.0, int relocalize_scans = 0);
   // The same, when the odometry may have gone on measuring across the break (a silence whose
   // step is one the robot can make: the odometry node ran on while its driver respawned, or it
