@@ -25,6 +25,8 @@ resume_on_new_frontier: true
 # office seed 1 still exploring at 517 s (before: done at 386 s; it leaves frontiers behind and
 # comes back): off.
 goal_reached_radius_m: 0.0
+goal_tolerance_m: 0.05       # a frontier goal is reached (blacklisted, as the controller's "goal
+                             #   reached") this close: the controller's 1 cm is for users' goals
 goal_frontier_seen_fraction: 1.0  # drop a goal once this fraction of its frontier's cells is seen
 frontier_order: nearest_centroid  # or shortest_path (the detector's path distance to the target)
 finish_confirm_s: 1.0             # "no frontier left" must hold this long before going home

@@ -204,6 +204,30 @@ TEST(NavigationExplorer, GoalWithinReachedRadiusCountsAsReached) {
   EXPECT_FALSE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY));
 }
 
+TEST(NavigationExplorer, GoalWithinToleranceIsReachedAndBlacklisted) {
+  ExplorerOptions o;
+  o.goal_tolerance_m = 0.05;
+  FrontierExplorer ex{o};
+  FakePlanner planner;
+  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_TRUE(s.new_goal);
+  ASSERT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY));
+  const double gx = s.goal_x_m, gy = s.goal_y_m;
+  // 0.08 m short: still driving.
+  s = ex.update(corridor(), Pose2D{gx + 0.08, gy, 0.0}, GoalFeedback::kActive, 0.5, planner.fn());
+  EXPECT_FALSE(s.new_goal) << s.message;
+  EXPECT_EQ(s.blacklisted, 0);
+  // 0.04 m short, the controller still creeping: reached, as if it had said so (blacklisted),
+  // and the next goal follows.
+  s = ex.update(corridor(), Pose2D{gx + 0.04, gy, 0.0}, GoalFeedback::kActive, 1.0, planner.fn());
+  EXPECT_TRUE(s.new_goal) << s.message;
+  EXPECT_EQ(s.blacklisted, 1);
+  EXPECT_NE(s.message.find("goal_tolerance_m"), std::string::npos) << s.message;
+  EXPECT_FALSE(nearPoint(s.goal_x_m, s.goal_y_m, gx, gy));
+  o.goal_tolerance_m = -0.01;
+  EXPECT_NE(o.validate().find("goal_tolerance_m"), std::string::npos);
+}
+
 TEST(NavigationExplorer, AGoalIsDroppedByReachedRadiusOnlyOnce) {
   ExplorerOptions o;
   o.goal_reached_radius_m = 0.2;

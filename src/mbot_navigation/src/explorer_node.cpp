@@ -39,6 +39,7 @@ bool loadExplorerOptions(const ros::NodeHandle& pnh, ExplorerNodeOptions* o, std
   p.readInRange("home_tolerance_m", &e.home_tolerance_m, 0.0, 10.0);
   p.read("resume_on_new_frontier", &e.resume_on_new_frontier);
   p.readInRange("goal_reached_radius_m", &e.goal_reached_radius_m, 0.0, 10.0);
+  p.readInRange("goal_tolerance_m", &e.goal_tolerance_m, 0.0, 1.0);
   p.readInRange("goal_frontier_seen_fraction", &e.goal_frontier_seen_fraction, 0.0, 1.0);
   p.readInRange("finish_confirm_s", &e.finish_confirm_s, 0.0, 60.0);
   p.readInRange("plan_candidates", &e.plan_candidates, 1, 100);

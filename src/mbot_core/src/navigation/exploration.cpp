@@ -73,6 +73,9 @@ std::string ExplorerOptions::validate(const std::string& prefix) const {
   if (!(std::isfinite(finish_confirm_s) && finish_confirm_s >= 0.0)) {
     out << prefix << "finish_confirm_s: must be >= 0, got " << finish_confirm_s << "\n";
   }
+  if (!(std::isfinite(goal_tolerance_m) && goal_tolerance_m >= 0.0)) {
+    out << prefix << "goal_tolerance_m: must be >= 0, got " << goal_tolerance_m << "\n";
+  }
   if (!(std::isfinite(goal_reached_radius_m) && goal_reached_radius_m >= 0.0)) {
     out << prefix << "goal_reached_radius_m: must be >= 0, got " << goal_reached_radius_m << "\n";
   }
@@ -478,6 +481,12 @@ void FrontierExplorer::stepExploring(const common::OccupancyMap& map, const geom
     if (feedback == GoalFeedback::kReached) {
       addToBlacklist(*goal_, "reached");
       why = "goal " + at + " reached; ";
+      dropped = true;
+    } else if (options_.goal_tolerance_m > 0.0 &&
+               std::hypot(robot.x - goal_->x_m, robot.y - goal_->y_m) <=
+                   options_.goal_tolerance_m) {
+      addToBlacklist(*goal_, "reached");
+      why = "goal " + at + " reached (within goal_tolerance_m); ";
       dropped = true;
     } else if (feedback == GoalFeedback::kFailed) {
       addToBlacklist(*goal_, "goal failed");

@@ -10,6 +10,8 @@
 //         is still there after standing at its target, i.e. one the sensor cannot resolve from
 //         there, is not chosen again and again);
 //       - feedback kFailed, or goal_timeout_s elapsed since it was given: blacklisted;
+//       - goal_tolerance_m > 0 and the robot is within it of the goal: reached, as with kReached
+//         (blacklisted);
 //       - goal_reached_radius_m > 0, the robot is within it of the goal and the goal was given
 //         from farther: dropped, not blacklisted (the next goal is chosen while the robot still
 //         drives; a frontier still there is tried again, after the others);
@@ -98,6 +100,12 @@ struct ExplorerOptions {
   // within it of the robot are tried after all others; such a goal, and one near a goal dropped
   // this way before, needs the controller's kReached (and is then blacklisted as usual). >= 0.
   double goal_reached_radius_m = 0.0;
+  // A frontier goal counts as reached (as with kReached: blacklisted) once the robot is within
+  // this of it (m, >= 0; 0 = only the controller's kReached). The controller's own tolerance is
+  // for the goals users give (1 cm in motion_controller.yaml); a frontier looks the same from a
+  // few centimetres away, and the last centimetres of an approach with a lateral error can take
+  // the controller seconds of turning and creeping.
+  double goal_tolerance_m = 0.0;
   // A frontier goal is dropped (not blacklisted, like a vanished frontier) once at least this
   // fraction of the cells its frontier had when the goal was chosen are known and no longer
   // frontier cells (occupied, or free without an unknown 4-neighbour): the sensor has seen that
