@@ -169,6 +169,8 @@ bool SlamSystem::setKnownMap(const common::OccupancyMap& map, std::string* error
     return false;
   }
   known_map_ = map;
+  known_map_cos_ = std::cos(map.origin_yaw_rad);
+  known_map_sin_ = std::sin(map.origin_yaw_rad);
   have_known_map_ = true;
   filter_->setFreeSpace(known_map_);
   sensor_map_stale_ = true;
@@ -354,15 +356,22 @@ void SlamSystem::rebaseOdometry(double std_xy_m, double std_theta_rad, int reloc
   reanchor_.followed_std_theta_rad = nonNegative(followed_std_theta_rad);
 }
 
+bool SlamSystem::knownMapCell(double x_m, double y_m, int* col, int* row) const {
+  const common::OccupancyMap& m = known_map_;
+  const double dx = x_m - m.origin_x_m, dy = y_m - m.origin_y_m;
+  const double u = (known_map_cos_ * dx + known_map_sin_ * dy) / m.resolution_m;
+  const double v = (-known_map_sin_ * dx + known_map_cos_ * dy) / m.resolution_m;
+  if (!(u >= 0.0 && v >= 0.0 && u < m.width && v < m.height)) return false;
+  *col = static_cast<int>(u);
+  *row = static_cast<int>(v);
+  return true;
+}
+
 bool SlamSystem::onFreeSpace(double x_m, double y_m) const {
   if (have_known_map_) {
-    const common::OccupancyMap& m = known_map_;
-    const double c = std::cos(m.origin_yaw_rad), s = std::sin(m.origin_yaw_rad);
-    const double dx = x_m - m.origin_x_m, dy = y_m - m.origin_y_m;
-    const double u = (c * dx + s * dy) / m.resolution_m;
-    const double v = (-s * dx + c * dy) / m.resolution_m;
-    if (!(u >= 0.0 && v >= 0.0 && u < m.width && v < m.height)) return false;
-    const int8_t cell = m.at(static_cast<int>(u), static_cast<int>(v));
+    int col = 0, row = 0;
+    if (!knownMapCell(x_m, y_m, &col, &row)) return false;
+    const int8_t cell = known_map_.at(col, row);
     return cell >= 0 && cell < 50;
   }
   if (!grid_) return true;
@@ -552,14 +561,8 @@ void SlamSystem::growForScan(const common::LaserRays& rays, SlamUpdate* out) {
 }
 
 void SlamSystem::checkOnKnownMap(const common::LaserRays& rays, SlamUpdate* out) const {
-  const common::OccupancyMap& m = known_map_;
-  const double c0 = std::cos(m.origin_yaw_rad), s0 = std::sin(m.origin_yaw_rad);
-  auto onMap = [&](double x, double y) {
-    const double dx = x - m.origin_x_m, dy = y - m.origin_y_m;
-    const double u = (c0 * dx + s0 * dy) / m.resolution_m;
-    const double v = (-s0 * dx + c0 * dy) / m.resolution_m;
-    return u >= 0.0 && v >= 0.0 && u < m.width && v < m.height;
-  };
+  int col = 0, row = 0;
+  auto onMap = [&](double x, double y) { return knownMapCell(x, y, &col, &row); };
   out->pose_off_map = !onMap(pose_.x, pose_.y);
   const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
   for (const common::LaserRay& ray : rays.rays) {

@@ -192,6 +192,7 @@ class SlamSystem {
   std::unique_ptr<SimplifiedLikelihoodField> simplified_;
   std::unique_ptr<GaussianLikelihoodField> gaussian_;
   common::OccupancyMap known_map_;
+  double known_map_cos_ = 1.0, known_map_sin_ = 0.0;  // of known_map_'s origin yaw
   bool have_known_map_ = false;
   bool sensor_map_stale_ = true;
   // The next refresh rebuilds the whole table (the grid was replaced, not just updated).
@@ -222,6 +223,8 @@ class SlamSystem {
   // The point is on the free space of the map (known map: a known free cell; grid: an observed
   // cell of negative log odds); true without a map.
   bool onFreeSpace(double x_m, double y_m) const;
+  // The known map's cell holding a world point; false off the map.
+  bool knownMapCell(double x_m, double y_m, int* col, int* row) const;
   // A rebase's cloud (rebaseOdometry): followed_share of it around `followed`, the rest around
   // the estimate on the free space.
   void spreadRebasedCloud(const geometry::Pose2D& followed, double followed_share,
