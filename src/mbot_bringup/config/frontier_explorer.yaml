@@ -27,6 +27,8 @@ resume_on_new_frontier: true
 goal_reached_radius_m: 0.0
 goal_tolerance_m: 0.05       # a frontier goal is reached (blacklisted, as the controller's "goal
                              #   reached") this close: the controller's 1 cm is for users' goals
+progress_timeout_s: 15.0     # a frontier goal is given up (blacklisted) when the robot has not moved
+                             #   5 cm for this long: two maze missions in ~30 stood 60-70 s
 goal_frontier_seen_fraction: 1.0  # drop a goal once this fraction of its frontier's cells is seen
 frontier_order: nearest_centroid  # or shortest_path (the detector's path distance to the target)
 finish_confirm_s: 1.0             # "no frontier left" must hold this long before going home

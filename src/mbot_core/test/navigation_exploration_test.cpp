@@ -228,6 +228,72 @@ TEST(NavigationExplorer, GoalWithinToleranceIsReachedAndBlacklisted) {
   EXPECT_NE(o.validate().find("goal_tolerance_m"), std::string::npos);
 }
 
+TEST(NavigationExplorer, ARobotThatStandsStillGivesUpTheGoalAfterProgressTimeout) {
+  ExplorerOptions o;
+  o.progress_timeout_s = 10.0;
+  FrontierExplorer ex{o};
+  FakePlanner planner;
+  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_TRUE(s.new_goal);
+  const double gx = s.goal_x_m, gy = s.goal_y_m;
+  // Moving, even away from the goal (a path round a wall), in 3 cm steps: every second one adds
+  // up to progress (the last at 20 s).
+  Pose2D p = kRobot;
+  for (int i = 1; i <= 20; ++i) {
+    p.x += 0.03;
+    s = ex.update(corridor(), p, GoalFeedback::kActive, 1.0 * i, planner.fn());
+    ASSERT_FALSE(s.new_goal) << i << ": " << s.message;
+    ASSERT_FALSE(s.no_progress);
+  }
+  EXPECT_EQ(s.blacklisted, 0);
+  // Then it stands (turning on the spot, 2 cm of noise) for 10 s: still the goal...
+  for (int i = 1; i <= 10; ++i) {
+    const Pose2D still{p.x + (i % 2 ? 0.02 : 0.0), p.y, 0.3 * i};
+    s = ex.update(corridor(), still, GoalFeedback::kActive, 20.0 + i, planner.fn());
+    ASSERT_FALSE(s.new_goal) << i << ": " << s.message;
+  }
+  // ... and 0.5 s later it is given up (blacklisted) and the next goal chosen.
+  s = ex.update(corridor(), p, GoalFeedback::kActive, 30.5, planner.fn());
+  EXPECT_TRUE(s.no_progress) << s.message;
+  EXPECT_TRUE(s.new_goal) << s.message;
+  EXPECT_EQ(s.blacklisted, 1);
+  EXPECT_NE(s.message.find("progress_timeout_s"), std::string::npos) << s.message;
+  ASSERT_EQ(ex.blacklist().size(), 1u);
+  EXPECT_TRUE(nearPoint(ex.blacklist()[0].x_m, ex.blacklist()[0].y_m, gx, gy));
+  EXPECT_EQ(ex.blacklist()[0].reason, "no progress");
+  // Off (0): the same standing only ends with goal_timeout_s.
+  FrontierExplorer off{ExplorerOptions{}};
+  s = off.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  s = off.update(corridor(), kRobot, GoalFeedback::kActive, 40.0, planner.fn());
+  EXPECT_FALSE(s.new_goal) << s.message;
+  o.progress_timeout_s = -1.0;
+  EXPECT_NE(o.validate().find("progress_timeout_s"), std::string::npos);
+}
+
+TEST(NavigationExplorer, MiddleFirstAimsAtTheFrontiersMiddleThenItsNearestPoint) {
+  ExplorerOptions o;
+  o.middle_first = true;
+  FrontierExplorer ex{o};
+  FakePlanner planner;
+  // The left frontier's middle first, not the detector's target (0.65, 0.25) nearer the robot.
+  ExplorerStep s = ex.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_TRUE(s.new_goal) << s.message;
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftMidX, kTargetY)) << s.goal_x_m;
+  EXPECT_NE(s.message.find("middle of frontier"), std::string::npos) << s.message;
+  // Its middle cannot be planned: blacklisted, and the usable cell nearest the middle is next,
+  // 0.3 m from it, just outside blacklist_radius_m (0.25 m).
+  planner.fails = [](double x, double) { return std::abs(x - kLeftMidX) < 1e-6; };
+  FrontierExplorer ex2{o};
+  s = ex2.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  ASSERT_TRUE(s.new_goal) << s.message;
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftMidX + 0.3, kTargetY)) << s.message;
+  // Without the option the detector's target comes first, as before.
+  FrontierExplorer off{ExplorerOptions{}};
+  planner.fails = [](double, double) { return false; };
+  s = off.update(corridor(), kRobot, GoalFeedback::kNone, 0.0, planner.fn());
+  EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, kLeftX, kTargetY)) << s.goal_x_m;
+}
+
 TEST(NavigationExplorer, AGoalIsDroppedByReachedRadiusOnlyOnce) {
   ExplorerOptions o;
   o.goal_reached_radius_m = 0.2;

@@ -40,6 +40,8 @@ bool loadExplorerOptions(const ros::NodeHandle& pnh, ExplorerNodeOptions* o, std
   p.read("resume_on_new_frontier", &e.resume_on_new_frontier);
   p.readInRange("goal_reached_radius_m", &e.goal_reached_radius_m, 0.0, 10.0);
   p.readInRange("goal_tolerance_m", &e.goal_tolerance_m, 0.0, 1.0);
+  p.readInRange("progress_timeout_s", &e.progress_timeout_s, 0.0, 3600.0);
+  p.read("middle_first", &e.middle_first);
   p.readInRange("goal_frontier_seen_fraction", &e.goal_frontier_seen_fraction, 0.0, 1.0);
   p.readInRange("finish_confirm_s", &e.finish_confirm_s, 0.0, 60.0);
   p.readInRange("plan_candidates", &e.plan_candidates, 1, 100);
@@ -129,6 +131,7 @@ void ExplorerNode::onPlannerStatus(const mbot_msgs::NavStatus::ConstPtr& msg) {
   static const std::set<std::string> kOk = {"idle", "ok", "replanned", "cancelled",
                                             "localization_lost"};
   if (!isOurGoal(*msg)) return;
+  planner_said_ = msg->state + ": " + msg->message;
   if (kOk.count(msg->state) == 0) {
     // The planner dropped the active goal (the map blocked it and no new path exists).
     feedback_ = nav::GoalFeedback::kFailed;
@@ -138,7 +141,9 @@ void ExplorerNode::onPlannerStatus(const mbot_msgs::NavStatus::ConstPtr& msg) {
 }
 
 void ExplorerNode::onControllerStatus(const mbot_msgs::NavStatus::ConstPtr& msg) {
-  if (feedback_ != nav::GoalFeedback::kActive || !isOurGoal(*msg)) return;
+  if (!isOurGoal(*msg)) return;
+  controller_said_ = msg->state + ": " + msg->message;
+  if (feedback_ != nav::GoalFeedback::kActive) return;
   // A frontier goal takes any heading, but the planner's /plan still ends in the last segment's
   // direction (rviz needs a unit quaternion there), so the controller would turn to it on the
   // spot once there: the position is what was asked for, and the lidar sees all round anyway.
@@ -205,6 +210,13 @@ void ExplorerNode::update() {
   const nav::GoalFeedback feedback = feedback_;
   const nav::ExplorerStep step =
       explorer_.update(map_, pose, feedback, now.toSec(), plan, navigable);
+  if (step.no_progress) {
+    ROS_WARN(
+        "frontier_explorer: goal (%.2f, %.2f) made no progress; the planner's last word on "
+        "it: '%s', the controller's: '%s'",
+        goal_x_, goal_y_, planner_said_.empty() ? "none" : planner_said_.c_str(),
+        controller_said_.empty() ? "none" : controller_said_.c_str());
+  }
   carryOut(step);
   publishMarkers(step.frontiers, step);
   publishStatus(step);
@@ -237,6 +249,8 @@ void ExplorerNode::carryOut(const nav::ExplorerStep& step) {
   goal_y_ = step.goal_y_m;
   goal_sent_at_ = ros::Time::now();
   feedback_ = nav::GoalFeedback::kActive;
+  planner_said_.clear();
+  controller_said_.clear();
   if (!make_plan_.call(srv) || !srv.response.success) {
     feedback_ = nav::GoalFeedback::kFailed;
     ROS_WARN("frontier_explorer: goal (%.2f, %.2f) not accepted: %s", step.goal_x_m, step.goal_y_m,

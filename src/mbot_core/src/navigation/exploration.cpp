@@ -61,6 +61,9 @@ std::string ExplorerOptions::validate(const std::string& prefix) const {
   if (!(std::isfinite(goal_timeout_per_m_s) && goal_timeout_per_m_s >= 0.0)) {
     out << prefix << "goal_timeout_per_m_s: must be >= 0, got " << goal_timeout_per_m_s << "\n";
   }
+  if (!(std::isfinite(progress_timeout_s) && progress_timeout_s >= 0.0)) {
+    out << prefix << "progress_timeout_s: must be >= 0, got " << progress_timeout_s << "\n";
+  }
   if (!(std::isfinite(home_tolerance_m) && home_tolerance_m >= 0.0)) {
     out << prefix << "home_tolerance_m: must be >= 0, got " << home_tolerance_m << "\n";
   }
@@ -272,7 +275,7 @@ std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
   const double tr_sq = std::pow(options_.frontier.target_radius_m / res, 2);
   for (const Frontier& f : result.frontiers) {
     if (!f.has_target) continue;
-    if (usable(f.target.x, f.target.y, map, robot)) {
+    if (!options_.middle_first && usable(f.target.x, f.target.y, map, robot)) {
       out.push_back(Candidate{f.target.x, f.target.y, &f, false});
       continue;
     }
@@ -305,7 +308,11 @@ std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
         target = p;
       }
     }
-    if (std::isfinite(best)) out.push_back(Candidate{target.x, target.y, &f, true});
+    if (std::isfinite(best)) {
+      out.push_back(Candidate{target.x, target.y, &f, true});
+    } else if (options_.middle_first && usable(f.target.x, f.target.y, map, robot)) {
+      out.push_back(Candidate{f.target.x, f.target.y, &f, false});
+    }
   }
   if (options_.order == FrontierOrder::kShortestPath || options_.turn_cost_m_per_rad > 0.0) {
     // The order's distance: the detector's path distance to the frontier's target (the
@@ -359,9 +366,15 @@ bool FrontierExplorer::chooseFrontier(const common::OccupancyMap& map,
   };
   auto commit = [&](const Planned& p) {
     const Candidate& c = p.c;
-    goal_ = Goal{
-        c.x_m, c.y_m, now_s, p.check.length_m, false, std::hypot(c.x_m - robot.x, c.y_m - robot.y),
-        {}};
+    Goal g;
+    g.x_m = c.x_m;
+    g.y_m = c.y_m;
+    g.start_s = now_s;
+    g.plan_length_m = p.check.length_m;
+    g.start_distance_m = std::hypot(c.x_m - robot.x, c.y_m - robot.y);
+    g.moved_from = WorldPoint{robot.x, robot.y};
+    g.moved_s = now_s;
+    goal_ = std::move(g);
     goal_->frontier_cells.reserve(c.frontier->cells.size());
     for (const GridCell& cell : c.frontier->cells) {
       goal_->frontier_cells.push_back(cellCenter(map, cell));
@@ -440,7 +453,7 @@ void FrontierExplorer::finishExploring(double now_s, const PlanFunction& plan, E
       plan ? plan(home_->x, home_->y) : PlanCheck{false, 0.0, "no plan function", true};
   if (check.ok) {
     state_ = ExplorerState::kReturningHome;
-    goal_ = Goal{home_->x, home_->y, now_s, check.length_m, true, 0.0, {}};
+    goal_ = Goal{home_->x, home_->y, now_s, check.length_m, true, 0.0, {}, {}, now_s};
     ++home_goals_;
     step->new_goal = true;
     std::ostringstream msg;
@@ -478,6 +491,12 @@ void FrontierExplorer::stepExploring(const common::OccupancyMap& map, const geom
   if (goal_ && now_s < goal_->start_s) goal_->start_s = now_s;  // the clock jumped back
   if (goal_) {
     const std::string at = point(goal_->x_m, goal_->y_m);
+    if (std::hypot(robot.x - goal_->moved_from.x, robot.y - goal_->moved_from.y) >=
+            kProgressStepM ||
+        now_s < goal_->moved_s) {
+      goal_->moved_from = WorldPoint{robot.x, robot.y};
+      goal_->moved_s = now_s;
+    }
     if (feedback == GoalFeedback::kReached) {
       addToBlacklist(*goal_, "reached");
       why = "goal " + at + " reached; ";
@@ -498,6 +517,17 @@ void FrontierExplorer::stepExploring(const common::OccupancyMap& map, const geom
       msg << "goal " << at << " not reached within " << goalTimeout(*goal_) << " s, blacklisted; ";
       why = msg.str();
       dropped = true;
+    } else if (options_.progress_timeout_s > 0.0 &&
+               now_s - goal_->moved_s > options_.progress_timeout_s) {
+      addToBlacklist(*goal_, "no progress");
+      std::ostringstream msg;
+      msg.precision(3);
+      msg << "goal " << at << ": the robot has not moved " << kProgressStepM << " m in "
+          << options_.progress_timeout_s << " s (progress_timeout_s; "
+          << std::hypot(robot.x - goal_->x_m, robot.y - goal_->y_m) << " m away), blacklisted; ";
+      why = msg.str();
+      dropped = true;
+      step->no_progress = true;
     } else if (options_.goal_reached_radius_m > 0.0 &&
                goal_->start_distance_m > options_.goal_reached_radius_m &&
                !nearNearReached(goal_->x_m, goal_->y_m) &&

@@ -94,6 +94,10 @@ class ExplorerNode {
   bool goal_has_heading_ = false;  // the home goal; frontier goals take any heading
   ros::Time goal_sent_at_;
   mbot::navigation::GoalFeedback feedback_ = mbot::navigation::GoalFeedback::kNone;
+  // The last word of the planner and of the controller on it ("state: message"), for the log
+  // when the goal makes no progress.
+  std::string planner_said_;
+  std::string controller_said_;
 
   std::string last_state_;
   std::string last_message_;

@@ -10,6 +10,8 @@
 //         is still there after standing at its target, i.e. one the sensor cannot resolve from
 //         there, is not chosen again and again);
 //       - feedback kFailed, or goal_timeout_s elapsed since it was given: blacklisted;
+//       - progress_timeout_s > 0 and the robot has not moved kProgressStepM for that long:
+//         blacklisted (whatever holds the robot, the mission goes on);
 //       - goal_tolerance_m > 0 and the robot is within it of the goal: reached, as with kReached
 //         (blacklisted);
 //       - goal_reached_radius_m > 0, the robot is within it of the goal and the goal was given
@@ -26,7 +28,8 @@
 //     max_plan_attempts plan() calls per update. A frontier's candidate is its detector target
 //     (the navigable cell nearest the robot within target_radius_m of it), or, when that one is
 //     unusable, a fallback: the navigable cell nearest the frontier's middle (its cell nearest
-//     the centroid) within target_radius_m. A point is unusable when it lies within
+//     the centroid) within target_radius_m (with middle_first the other way round: the middle
+//     first, the detector target when no middle is usable). A point is unusable when it lies within
 //     blacklist_radius_m of a blacklisted point, or within 1.5 cells of the robot (the robot
 //     already stands there and has scanned from there; the detector's target sits at the
 //     robot whenever it is within target_radius_m of a frontier, e.g. on the near side of the
@@ -78,6 +81,9 @@ const char* toString(FrontierOrder order);
 // False (and *order unchanged) for an unknown name.
 bool parseFrontierOrder(const std::string& text, FrontierOrder* order);
 
+// How far the robot must move to count as progress towards a goal (progress_timeout_s).
+constexpr double kProgressStepM = 0.05;
+
 struct ExplorerOptions {
   FrontierOptions frontier;          // passed to FrontierDetector
   double blacklist_radius_m = 0.25;  // a frontier whose target lies within this of a blacklisted
@@ -106,6 +112,15 @@ struct ExplorerOptions {
   // few centimetres away, and the last centimetres of an approach with a lateral error can take
   // the controller seconds of turning and creeping.
   double goal_tolerance_m = 0.0;
+  // A frontier goal during which the robot has not moved 5 cm (kProgressStepM) for this long (s,
+  // from when it was given or last moved; >= 0; 0 = off) is blacklisted, as a timed-out one.
+  // goal_timeout_s alone lets a robot that stands, for whatever reason, wait a minute. Moved, not
+  // come closer: a path around a wall can lead away from the goal for a while.
+  double progress_timeout_s = 0.0;
+  // A frontier's first candidate is the navigable cell nearest its middle (else the detector's
+  // target, nearest the robot): the near end of a long frontier, seen from there, often leaves
+  // the rest of it a frontier, and the robot then goes to the middle after all.
+  bool middle_first = false;
   // A frontier goal is dropped (not blacklisted, like a vanished frontier) once at least this
   // fraction of the cells its frontier had when the goal was chosen are known and no longer
   // frontier cells (occupied, or free without an unknown 4-neighbour): the sensor has seen that
@@ -167,6 +182,7 @@ struct ExplorerStep {
   int blacklisted = 0;           // size of the blacklist (failed, timed-out and reached goals)
   int plan_attempts = 0;         // plan() calls made in this step
   double home_distance_m = 0.0;  // robot -> home (0 before a home is known)
+  bool no_progress = false;      // the goal was dropped by progress_timeout_s this step
 };
 
 struct BlacklistedGoal {
@@ -208,6 +224,8 @@ class FrontierExplorer {
     bool home = false;
     double start_distance_m = 0.0;           // robot -> goal when it was given
     std::vector<WorldPoint> frontier_cells;  // centres of its frontier's cells then
+    WorldPoint moved_from;  // where the robot was when it last moved kProgressStepM, and when
+    double moved_s = 0.0;   // (progress_timeout_s)
   };
 
   // A frontier goal candidate: the detector's target, or the fallback near the frontier's middle.
