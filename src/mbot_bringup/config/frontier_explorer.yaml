@@ -29,6 +29,10 @@ goal_tolerance_m: 0.05       # a frontier goal is reached (blacklisted, as the c
                              #   reached") this close: the controller's 1 cm is for users' goals
 progress_timeout_s: 15.0     # a frontier goal is given up (blacklisted) when the robot has not moved
                              #   5 cm for this long: two maze missions in ~30 stood 60-70 s
+middle_first: true           # a frontier's middle is its first target, its nearest point second: the
+                             #   nearest point, seen from there, often left the rest a frontier, and
+                             #   the middle came next anyway (maze 3x2 runs 52-55 -> 51.2 s mean to
+                             #   done, office 368-389 -> 360-361 s, wing 190-248 -> 170 s)
 goal_frontier_seen_fraction: 1.0  # drop a goal once this fraction of its frontier's cells is seen
 frontier_order: nearest_centroid  # or shortest_path (the detector's path distance to the target)
 finish_confirm_s: 1.0             # "no frontier left" must hold this long before going home
