@@ -8,7 +8,10 @@ update_rate_hz: 2.0
 min_clearance_m: 0.15
 occupied_threshold: 50
 max_free_value: 49           # nav_msgs cells 0..49 are free (the SLAM map publishes 0 / 100 / -1)
-min_frontier_length_m: 0.15  # shorter frontiers (3 cells at 0.05 m) are noise
+min_frontier_length_m: 0.3   # shorter frontiers are dropped: narrower than the 2 x 0.15 m gap the
+                             #   planner needs, mostly slivers in furniture shadows. 0.15 -> 0.3:
+                             #   office 360-361 -> 314-318 s to done (seed 1), coverage 1.000 on the
+                             #   maze, office and wing (0.999); maze and wing times unchanged
 start_search_radius_m: 0.3
 target_radius_m: 0.5         # a target is a navigable cell within this of the frontier
 blacklist_radius_m: 0.25
