@@ -31,7 +31,7 @@ goal_reached_radius_m: 0.0
 goal_tolerance_m: 0.05       # a frontier goal is reached (blacklisted, as the controller's "goal
                              #   reached") this close: the controller's 1 cm is for users' goals
 progress_timeout_s: 15.0     # a frontier goal is given up (blacklisted) when the robot has not moved
-                             #   5 cm for this long: two maze missions in ~30 stood 60-70 s
+                             #   5 cm for this long: two of 26 maze missions stood 63 and 72 s
 middle_first: true           # a frontier's middle is its first target, its nearest point second: the
                              #   nearest point, seen from there, often left the rest a frontier, and
                              #   the middle came next anyway (maze 3x2 runs 52-55 -> 51.2 s mean to

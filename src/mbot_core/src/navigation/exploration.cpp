@@ -453,7 +453,14 @@ void FrontierExplorer::finishExploring(double now_s, const PlanFunction& plan, E
       plan ? plan(home_->x, home_->y) : PlanCheck{false, 0.0, "no plan function", true};
   if (check.ok) {
     state_ = ExplorerState::kReturningHome;
-    goal_ = Goal{home_->x, home_->y, now_s, check.length_m, true, 0.0, {}, {}, now_s};
+    Goal g;
+    g.x_m = home_->x;
+    g.y_m = home_->y;
+    g.start_s = now_s;
+    g.plan_length_m = check.length_m;
+    g.home = true;
+    g.moved_s = now_s;
+    goal_ = std::move(g);
     ++home_goals_;
     step->new_goal = true;
     std::ostringstream msg;
@@ -491,6 +498,7 @@ void FrontierExplorer::stepExploring(const common::OccupancyMap& map, const geom
   if (goal_ && now_s < goal_->start_s) goal_->start_s = now_s;  // the clock jumped back
   if (goal_) {
     const std::string at = point(goal_->x_m, goal_->y_m);
+    const double distance = std::hypot(robot.x - goal_->x_m, robot.y - goal_->y_m);
     if (std::hypot(robot.x - goal_->moved_from.x, robot.y - goal_->moved_from.y) >=
             kProgressStepM ||
         now_s < goal_->moved_s) {
@@ -501,9 +509,7 @@ void FrontierExplorer::stepExploring(const common::OccupancyMap& map, const geom
       addToBlacklist(*goal_, "reached");
       why = "goal " + at + " reached; ";
       dropped = true;
-    } else if (options_.goal_tolerance_m > 0.0 &&
-               std::hypot(robot.x - goal_->x_m, robot.y - goal_->y_m) <=
-                   options_.goal_tolerance_m) {
+    } else if (options_.goal_tolerance_m > 0.0 && distance <= options_.goal_tolerance_m) {
       addToBlacklist(*goal_, "reached");
       why = "goal " + at + " reached (within goal_tolerance_m); ";
       dropped = true;
@@ -523,16 +529,15 @@ void FrontierExplorer::stepExploring(const common::OccupancyMap& map, const geom
       std::ostringstream msg;
       msg.precision(3);
       msg << "goal " << at << ": the robot has not moved " << kProgressStepM << " m in "
-          << options_.progress_timeout_s << " s (progress_timeout_s; "
-          << std::hypot(robot.x - goal_->x_m, robot.y - goal_->y_m) << " m away), blacklisted; ";
+          << options_.progress_timeout_s << " s (progress_timeout_s; " << distance
+          << " m away), blacklisted; ";
       why = msg.str();
       dropped = true;
       step->no_progress = true;
     } else if (options_.goal_reached_radius_m > 0.0 &&
                goal_->start_distance_m > options_.goal_reached_radius_m &&
                !nearNearReached(goal_->x_m, goal_->y_m) &&
-               std::hypot(robot.x - goal_->x_m, robot.y - goal_->y_m) <=
-                   options_.goal_reached_radius_m) {
+               distance <= options_.goal_reached_radius_m) {
       // Not blacklisted: the robot stopped short of the point, so a frontier still there may
       // not have been seen yet. It is tried again after the others (candidates()); given from
       // within the radius, it takes the controller's full stop, as a goal without the option.
