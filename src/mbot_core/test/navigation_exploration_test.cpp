@@ -438,6 +438,74 @@ TEST(NavigationExplorer, TurnCostPrefersTheFrontierAhead) {
   EXPECT_NE(o.validate().find("turn_cost_m_per_rad"), std::string::npos);
 }
 
+// A 5 m corridor (0.1 m cells) open at both ends, with a branch going up at x 2.0-2.3 that ends
+// in unknown space. Targets: left (0.55, 0.25), right (4.35, 0.25), the branch's (2.25, 0.25).
+OccupancyMap corridorWithBranch() {
+  std::string top(50, '#');
+  std::string branch(50, '#');
+  for (int col = 20; col <= 22; ++col) {
+    top[col] = '?';
+    branch[col] = '.';
+  }
+  const std::string mid = "?" + std::string(48, '.') + "?";
+  return makeMap({top, branch, branch, branch, branch, mid, mid, mid, std::string(50, '#')});
+}
+
+TEST(NavigationExplorer, TourOrderVisitsTheFarSideFirstWhenThatIsShorterOverall) {
+  // Robot at x 3.05: the branch's target is nearest (0.8 m), then the right end's (1.3 m), the
+  // left's (2.5 m). Nearest first: branch, left, right = 0.8 + 1.7 + 3.8 = 6.3 m. The tour:
+  // right, branch, left = 1.3 + 2.1 + 1.7 = 5.1 m.
+  const OccupancyMap map = corridorWithBranch();
+  const Pose2D robot{3.05, 0.25, 0.0};
+  for (const FrontierOrder order : {FrontierOrder::kNearestCentroid, FrontierOrder::kTour}) {
+    SCOPED_TRACE(toString(order));
+    ExplorerOptions o;
+    o.order = order;
+    FrontierExplorer ex{o};
+    FakePlanner planner;
+    ExplorerStep s = ex.update(map, robot, GoalFeedback::kNone, 0.0, planner.fn());
+    ASSERT_TRUE(s.new_goal) << s.message;
+    ASSERT_EQ(s.frontiers.frontiers.size(), 3u);
+    if (order == FrontierOrder::kTour) {
+      EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, 4.35, 0.25)) << s.message;
+      // The right end fails to plan: the tour from the robot over the two left is the branch
+      // first (it is on the way), then the left end.
+      planner.fails = [](double x, double) { return x > 4.0; };
+      FrontierExplorer ex2{o};
+      s = ex2.update(map, robot, GoalFeedback::kNone, 0.0, planner.fn());
+      ASSERT_TRUE(s.new_goal) << s.message;
+      EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, 2.25, 0.25)) << s.message;
+    } else {
+      EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, 2.25, 0.25)) << s.message;
+    }
+  }
+  // Later legs weighted w: right, branch, left costs 1.3 + 3.8 w, branch, left, right 0.8 + 5.5 w
+  // (the other orders more). w 0.5: 3.2 against 3.55 m, the right end; w 0.2: 2.06 against 1.9
+  // m, the branch; w 0 is nearest by path first: the branch.
+  for (const double weight : {0.0, 0.2, 0.5}) {
+    SCOPED_TRACE("tour_later_weight " + std::to_string(weight));
+    ExplorerOptions o;
+    o.order = FrontierOrder::kTour;
+    o.tour_later_weight = weight;
+    FrontierExplorer ex{o};
+    FakePlanner planner;
+    const ExplorerStep s = ex.update(map, robot, GoalFeedback::kNone, 0.0, planner.fn());
+    ASSERT_TRUE(s.new_goal) << s.message;
+    const double x = weight == 0.5 ? 4.35 : 2.25;
+    EXPECT_TRUE(nearPoint(s.goal_x_m, s.goal_y_m, x, 0.25)) << s.message;
+  }
+  ExplorerOptions bad;
+  for (const double w : {-0.1, 1.5, static_cast<double>(NAN)}) {
+    bad.tour_later_weight = w;
+    EXPECT_NE(bad.validate().find("tour_later_weight"), std::string::npos) << w;
+  }
+  FrontierOrder parsed = FrontierOrder::kNearestCentroid;
+  ASSERT_TRUE(parseFrontierOrder("tour", &parsed));
+  EXPECT_EQ(parsed, FrontierOrder::kTour);
+  EXPECT_FALSE(parseFrontierOrder("tsp", &parsed));
+  EXPECT_EQ(parsed, FrontierOrder::kTour);
+}
+
 TEST(NavigationExplorer, UnplannableFrontierIsBlacklistedAndTheNextOneTried) {
   FrontierExplorer ex{ExplorerOptions{}};
   FakePlanner planner;

@@ -46,11 +46,12 @@ bool loadExplorerOptions(const ros::NodeHandle& pnh, ExplorerNodeOptions* o, std
   p.readInRange("finish_confirm_s", &e.finish_confirm_s, 0.0, 60.0);
   p.readInRange("plan_candidates", &e.plan_candidates, 1, 100);
   p.readInRange("turn_cost_m_per_rad", &e.turn_cost_m_per_rad, 0.0, 100.0);
+  p.readInRange("tour_later_weight", &e.tour_later_weight, 0.0, 1.0);
   std::string order = nav::toString(e.order);
   p.readNonEmpty("frontier_order", &order);
   if (!nav::parseFrontierOrder(order, &e.order)) {
     p.fail("parameter '" + pnh.resolveName("frontier_order") + "' = '" + order +
-           "' is not a frontier order: nearest_centroid or shortest_path");
+           "' is not a frontier order: nearest_centroid, shortest_path or tour");
   }
   readTfMaxFuture(&p, &o->tf_max_future_s);
   const std::string invalid = e.validate(pnh.getNamespace() + "/");

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "mbot_core/geometry/angles.h"
+#include "mbot_core/navigation/frontier_tour.h"
 
 namespace mbot::navigation {
 namespace {
@@ -67,11 +68,15 @@ std::string ExplorerOptions::validate(const std::string& prefix) const {
   if (!(std::isfinite(home_tolerance_m) && home_tolerance_m >= 0.0)) {
     out << prefix << "home_tolerance_m: must be >= 0, got " << home_tolerance_m << "\n";
   }
-  if (order != FrontierOrder::kNearestCentroid && order != FrontierOrder::kShortestPath) {
+  if (order != FrontierOrder::kNearestCentroid && order != FrontierOrder::kShortestPath &&
+      order != FrontierOrder::kTour) {
     out << prefix << "order: unknown frontier order " << static_cast<int>(order) << "\n";
   }
   if (!(std::isfinite(turn_cost_m_per_rad) && turn_cost_m_per_rad >= 0.0)) {
     out << prefix << "turn_cost_m_per_rad: must be >= 0, got " << turn_cost_m_per_rad << "\n";
+  }
+  if (!(std::isfinite(tour_later_weight) && tour_later_weight >= 0.0 && tour_later_weight <= 1.0)) {
+    out << prefix << "tour_later_weight: must be in [0, 1], got " << tour_later_weight << "\n";
   }
   if (!(std::isfinite(finish_confirm_s) && finish_confirm_s >= 0.0)) {
     out << prefix << "finish_confirm_s: must be >= 0, got " << finish_confirm_s << "\n";
@@ -112,12 +117,15 @@ const char* toString(FrontierOrder order) {
       return "nearest_centroid";
     case FrontierOrder::kShortestPath:
       return "shortest_path";
+    case FrontierOrder::kTour:
+      return "tour";
   }
   return "unknown";
 }
 
 bool parseFrontierOrder(const std::string& text, FrontierOrder* order) {
-  for (const FrontierOrder o : {FrontierOrder::kNearestCentroid, FrontierOrder::kShortestPath}) {
+  for (const FrontierOrder o :
+       {FrontierOrder::kNearestCentroid, FrontierOrder::kShortestPath, FrontierOrder::kTour}) {
     if (text == toString(o)) {
       *order = o;
       return true;
@@ -314,7 +322,9 @@ std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
       out.push_back(Candidate{f.target.x, f.target.y, &f, false});
     }
   }
-  if (options_.order == FrontierOrder::kShortestPath || options_.turn_cost_m_per_rad > 0.0) {
+  if (options_.order == FrontierOrder::kTour && out.size() > 1) {
+    orderAsTour(map, robot, result, &out);
+  } else if (options_.order == FrontierOrder::kShortestPath || options_.turn_cost_m_per_rad > 0.0) {
     // The order's distance: the detector's path distance to the frontier's target (the
     // fallback's frontier too), or the straight line to its centroid; plus the turn.
     auto cost = [&](const Candidate& c) {
@@ -343,6 +353,55 @@ std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
     });
   }
   return out;
+}
+
+void FrontierExplorer::orderAsTour(const common::OccupancyMap& map, const geometry::Pose2D& robot,
+                                   const FrontierResult& result,
+                                   std::vector<Candidate>* candidates) const {
+  std::vector<Candidate>& out = *candidates;
+  const int max_free = options_.frontier.max_free_value;
+  const std::vector<double> from_robot = freePathDistances(map, max_free, result.start_cell);
+  if (from_robot.empty()) return;
+  auto cellIndex = [&](const Candidate& c) -> std::optional<size_t> {
+    const GridCell cell = worldToCell(map, c.x_m, c.y_m);
+    if (!map.inBounds(cell.col, cell.row)) return std::nullopt;
+    return static_cast<size_t>(cell.row) * map.width + cell.col;
+  };
+  auto robotCost = [&](const Candidate& c) {
+    const std::optional<size_t> i = cellIndex(c);
+    const double d = i ? from_robot[*i] : std::numeric_limits<double>::infinity();
+    const double bearing = std::atan2(c.y_m - robot.y, c.x_m - robot.x);
+    return d + options_.turn_cost_m_per_rad * std::abs(geometry::angleDiff(bearing, robot.theta));
+  };
+  // The tour runs over the kExactTourMax nearest (by path); farther ones follow, nearest first.
+  // They would only change where the tour ends, rarely its first stop.
+  std::stable_sort(out.begin(), out.end(), [&](const Candidate& a, const Candidate& b) {
+    return robotCost(a) < robotCost(b);
+  });
+  const size_t n = std::min(out.size(), static_cast<size_t>(kExactTourMax));
+  std::vector<double> start_cost(n);
+  std::vector<std::vector<double>> cost(n, std::vector<double>(n, 0.0));
+  for (size_t i = 0; i < n; ++i) {
+    start_cost[i] = robotCost(out[i]);
+    const std::optional<size_t> ci = cellIndex(out[i]);
+    const std::vector<double> from_i =
+        ci ? freePathDistances(
+                 map, max_free,
+                 GridCell{static_cast<int>(*ci % map.width), static_cast<int>(*ci / map.width)})
+           : std::vector<double>{};
+    for (size_t j = 0; j < n; ++j) {
+      const std::optional<size_t> cj = cellIndex(out[j]);
+      cost[i][j] = i == j                    ? 0.0
+                   : (from_i.empty() || !cj) ? std::numeric_limits<double>::infinity()
+                                             : options_.tour_later_weight * from_i[*cj];
+    }
+  }
+  const std::vector<int> order = shortestOpenTour(start_cost, cost);
+  std::vector<Candidate> toured;
+  toured.reserve(out.size());
+  for (const int i : order) toured.push_back(out[i]);
+  for (size_t i = n; i < out.size(); ++i) toured.push_back(out[i]);
+  out = std::move(toured);
 }
 
 bool FrontierExplorer::chooseFrontier(const common::OccupancyMap& map,

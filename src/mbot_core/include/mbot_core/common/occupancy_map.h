@@ -1,6 +1,7 @@
 // A 2D occupancy grid in ROS nav_msgs/OccupancyGrid conventions, with no ROS in it.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

@@ -24,7 +24,8 @@
 //         merely shrinks or moves a little keeps the goal, so the explorer does not switch goals
 //         on every map update (no thrashing), even when a nearer frontier appears meanwhile.
 //     Without a goal, goal candidates are tried nearest frontier centroid first (or, with
-//     FrontierOrder::kShortestPath, shortest detector path to the frontier's target first), at most
+//     FrontierOrder::kShortestPath, shortest detector path to the frontier's target first; with
+//     kTour, in the order of the shortest open tour from the robot through them), at most
 //     max_plan_attempts plan() calls per update. A frontier's candidate is its detector target
 //     (the navigable cell nearest the robot within target_radius_m of it), or, when that one is
 //     unusable, a fallback: the navigable cell nearest the frontier's middle (its cell nearest
@@ -75,8 +76,11 @@ namespace mbot::navigation {
 enum class FrontierOrder {
   kNearestCentroid,  // straight line robot -> frontier centroid (the seed's strategy)
   kShortestPath,     // FrontierDetector's path distance robot -> the frontier's target
+  // The first stop of the shortest open tour from the robot through every candidate (path
+  // distances over free cells; frontier_tour.h), then the rest in tour order.
+  kTour,
 };
-// "nearest_centroid", "shortest_path".
+// "nearest_centroid", "shortest_path", "tour".
 const char* toString(FrontierOrder order);
 // False (and *order unchanged) for an unknown name.
 bool parseFrontierOrder(const std::string& text, FrontierOrder* order);
@@ -127,6 +131,10 @@ struct ExplorerOptions {
   // frontier before the robot got there. In [0, 1].
   double goal_frontier_seen_fraction = 0.0;
   FrontierOrder order = FrontierOrder::kNearestCentroid;
+  // FrontierOrder::kTour: the legs after the first count this much (in [0, 1]): 1 = the shortest
+  // tour, 0 = the nearest candidate by path first. The map changes before the robot gets there:
+  // new frontiers appear and the later legs are guesses.
+  double tour_later_weight = 1.0;
   // "No frontier left" must hold this long (s, >= 0; 0 = at once) before exploration finishes:
   // a map update can briefly seal the explored space off from its frontiers (a scan marking a
   // doorway's cells occupied), and the next scans open it again. Meanwhile the robot stops.
@@ -248,6 +256,9 @@ class FrontierExplorer {
   std::vector<Candidate> candidates(const common::OccupancyMap& map, const geometry::Pose2D& robot,
                                     const NavigablePredicate& navigable,
                                     const FrontierResult& result) const;
+  // FrontierOrder::kTour: reorders the candidates by the shortest open tour from the robot.
+  void orderAsTour(const common::OccupancyMap& map, const geometry::Pose2D& robot,
+                   const FrontierResult& result, std::vector<Candidate>* candidates) const;
   void addToBlacklist(const Goal& goal, const std::string& reason);
   // Whether the goal still lies near some frontier cell (see the header comment).
   bool goalServesFrontier(const common::OccupancyMap& map, const FrontierResult& result) const;
