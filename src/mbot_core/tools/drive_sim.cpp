@@ -4,7 +4,7 @@
 // deterministic, much faster than real time: for tuning the controller.
 //
 //   drive_sim [--controller polar|pursuit] [--lookahead M] [--integral-gain G] [--rate HZ]
-//             [--pose-rate HZ]
+//             [--pose-rate HZ] [--pose-delay S]
 //             [--pose-noise M] [--pose-noise-yaw RAD] [--max-speed M/S] [--seed N]
 //             [--start X,Y,YAW] [--heading YAW] [--trace FILE] X,Y X,Y ...
 //
@@ -13,11 +13,12 @@
 // drawn anew at --pose-rate (default 8 Hz: the map pose is odometry at 100 Hz composed with
 // SLAM's map -> odom correction, which changes once a scan; 0 = every control step) and held in
 // between, uniform in +- --pose-noise m / --pose-noise-yaw rad (default 0.003 m / 0.005 rad, the
-// order of the particle cloud's spread measured in motion_controller.yaml). Commands go to the
-// firmware as VEL_CMD frames (its cascade: feed- forward + wheel PID), with a TIMESYNC every 0.5 s.
-// The world is an empty 20 x 20 m floor centred on the start. The other controller options are
-// MotionControllerOptions' defaults with motion_controller.yaml's tolerances (goal 0.01 m / 0.03
-// rad, waypoints 0.10 m).
+// order of the particle cloud's spread measured in motion_controller.yaml). --pose-delay S (default
+// 0) gives the controller the true pose of S seconds before (tf's latency on a loaded computer).
+// Commands go to the firmware as VEL_CMD frames (its cascade: feed- forward + wheel PID), with a
+// TIMESYNC every 0.5 s. The world is an empty 20 x 20 m floor centred on the start. The other
+// controller options are MotionControllerOptions' defaults with motion_controller.yaml's tolerances
+// (goal 0.01 m / 0.03 rad, waypoints 0.10 m).
 //
 // Prints the drive quality as JSON (drive_quality's fields plus goal_error_m, reached); exit code
 // 0 when the goal was reached, 1 when not (60 s of simulated time), 2 on a usage error.
@@ -25,10 +26,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mbot/app.h"
@@ -44,12 +47,13 @@ namespace {
 namespace nav = mbot::navigation;
 
 int usage(const std::string& msg) {
-  std::fprintf(stderr,
-               "%s\nusage: drive_sim [--controller polar|pursuit] [--lookahead M] "
-               "[--integral-gain G] [--rate HZ] "
-               "[--pose-rate HZ] [--pose-noise M] [--pose-noise-yaw RAD] [--max-speed M/S] "
-               "[--seed N] [--start X,Y,YAW] [--heading YAW] [--trace FILE] X,Y X,Y ...\n",
-               msg.c_str());
+  std::fprintf(
+      stderr,
+      "%s\nusage: drive_sim [--controller polar|pursuit] [--lookahead M] "
+      "[--integral-gain G] [--rate HZ] "
+      "[--pose-rate HZ] [--pose-delay S] [--pose-noise M] [--pose-noise-yaw RAD] [--max-speed M/S] "
+      "[--seed N] [--start X,Y,YAW] [--heading YAW] [--trace FILE] X,Y X,Y ...\n",
+      msg.c_str());
   return 2;
 }
 
@@ -80,7 +84,7 @@ int main(int argc, char** argv) {
   o.waypoint_tolerance_m = 0.10;
   o.goal_position_tolerance_m = 0.01;
   o.goal_heading_tolerance_rad = 0.03;
-  double rate_hz = 20.0, pose_rate_hz = 8.0, noise_m = 0.003, noise_yaw = 0.005;
+  double rate_hz = 20.0, pose_rate_hz = 8.0, noise_m = 0.003, noise_yaw = 0.005, delay_s = 0.0;
   uint64_t seed = 1;
   mbot::geometry::Pose2D start{0.0, 0.0, 0.0};
   bool have_start = false;
@@ -108,6 +112,10 @@ int main(int argc, char** argv) {
       if (!value(&rate_hz) || rate_hz <= 0.0) return usage("bad --rate");
     } else if (a == "--pose-rate") {
       if (!value(&pose_rate_hz) || pose_rate_hz < 0.0) return usage("bad --pose-rate");
+    } else if (a == "--pose-delay") {
+      if (!value(&delay_s) || !(delay_s >= 0.0 && delay_s <= 5.0)) {
+        return usage("bad --pose-delay (0..5 s)");
+      }
     } else if (a == "--pose-noise") {
       if (!value(&noise_m) || noise_m < 0.0) return usage("bad --pose-noise");
     } else if (a == "--pose-noise-yaw") {
@@ -187,6 +195,7 @@ int main(int argc, char** argv) {
   mbot::geometry::Pose2D measured = start;
   mbot::geometry::Pose2D pose_error{0.0, 0.0, 0.0};
   std::vector<nav::StampedPose> driven;
+  std::deque<std::pair<double, mbot::geometry::Pose2D>> history;  // (t, truth), for --pose-delay
   bool reached = false;
   uint8_t tx[MBOT_APP_TX_MAX];
   for (int step = 0; sim->time() < 60.0; ++step) {
@@ -198,6 +207,9 @@ int main(int argc, char** argv) {
       next_sync += 0.5;
     }
     const mbot::geometry::Pose2D truth = sim->truePose();
+    history.push_back({t, truth});
+    while (history.size() > 1 && history[1].first <= t - delay_s + 1e-9) history.pop_front();
+    const mbot::geometry::Pose2D seen = history.front().second;  // the truth delay_s ago
     if (t >= next_record - 1e-9) {
       driven.push_back({t, truth.x, truth.y, truth.theta});
       next_record += 0.02;
@@ -207,7 +219,7 @@ int main(int argc, char** argv) {
         pose_error = {noise_m * unit(rng), noise_m * unit(rng), noise_yaw * unit(rng)};
         if (pose_rate_hz > 0.0) next_pose += 1.0 / pose_rate_hz;
       }
-      measured = {truth.x + pose_error.x, truth.y + pose_error.y, truth.theta + pose_error.theta};
+      measured = {seen.x + pose_error.x, seen.y + pose_error.y, seen.theta + pose_error.theta};
       const nav::ControlCommand cmd = controller.update(measured, ctrl_dt);
       const mbot_twist2d_t tw{static_cast<int64_t>(now_us), static_cast<float>(cmd.v_m_s), 0.0f,
                               static_cast<float>(cmd.w_rad_s)};
