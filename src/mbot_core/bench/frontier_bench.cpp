@@ -1,5 +1,7 @@
 // Frontier detection time per map update on a 400 x 400 map (20 m x 20 m at 0.05 m): a maze of
-// 2 m rooms with 0.6 m doors, of which the part within 7 m of the robot has been explored.
+// 2 m rooms with 0.6 m doors, of which the part within 7 m of the robot has been explored. And
+// what choosing a goal costs (FrontierExplorer::update from no goal: detection, candidates, one
+// plan call) in each frontier order, the tour's path distances included.
 //
 //   frontier_bench --benchmark_min_time=0.5
 #include <benchmark/benchmark.h>
@@ -8,6 +10,8 @@
 #include <vector>
 
 #include "mbot_core/common/occupancy_map.h"
+#include "mbot_core/navigation/exploration.h"
+#include "mbot_core/navigation/frontier_tour.h"
 #include "mbot_core/navigation/frontiers.h"
 
 namespace {
@@ -69,6 +73,38 @@ void BM_FrontiersPredicate(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FrontiersPredicate)->Unit(benchmark::kMillisecond);
+
+void BM_FreePathDistances(benchmark::State& state) {
+  const OccupancyMap map = partiallyExploredMaze(static_cast<double>(state.range(0)));
+  const mbot::navigation::GridCell start{static_cast<int>(kRobotX / kRes),
+                                         static_cast<int>(kRobotY / kRes)};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(mbot::navigation::freePathDistances(map, 0, start));
+  }
+}
+BENCHMARK(BM_FreePathDistances)->Arg(3)->Arg(7)->Unit(benchmark::kMillisecond);
+
+// Arg: 0 nearest centroid, 1 tour.
+void BM_ChooseGoal(benchmark::State& state) {
+  const OccupancyMap map = partiallyExploredMaze(7.0);
+  mbot::navigation::ExplorerOptions o;
+  o.order = state.range(0) == 1 ? mbot::navigation::FrontierOrder::kTour
+                                : mbot::navigation::FrontierOrder::kNearestCentroid;
+  o.tour_later_weight = 0.3;
+  const mbot::navigation::PlanFunction plan = [](double, double) {
+    return mbot::navigation::PlanCheck{true, 1.0, "", false};
+  };
+  size_t frontiers = 0;
+  for (auto _ : state) {
+    mbot::navigation::FrontierExplorer explorer(o);
+    const auto step = explorer.update(map, mbot::geometry::Pose2D{kRobotX, kRobotY, 0.0},
+                                      mbot::navigation::GoalFeedback::kNone, 0.0, plan);
+    frontiers = step.frontiers.frontiers.size();
+    benchmark::DoNotOptimize(step);
+  }
+  state.counters["frontiers"] = static_cast<double>(frontiers);
+}
+BENCHMARK(BM_ChooseGoal)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

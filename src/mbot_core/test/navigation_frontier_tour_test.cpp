@@ -121,6 +121,15 @@ TEST(NavigationFrontierTour, PathDistancesGoDiagonallyButNotThroughCornersOrWall
   EXPECT_NEAR(at(2, 2), 0.1 * std::sqrt(2.0) + 0.2, 1e-12);
   EXPECT_NEAR(at(3, 1), at(2, 2) + 0.2, 1e-12);
   EXPECT_TRUE(std::isinf(at(2, 0)));  // unknown cells are not travelled
+  // Asked about (1, 1) only, the search stops once it is settled: its distance is the same,
+  // cells beyond are left unknown.
+  const std::vector<double> early = freePathDistances(m, 0, GridCell{0, 0}, {GridCell{1, 1}});
+  ASSERT_EQ(early.size(), 16u);
+  EXPECT_DOUBLE_EQ(early[1 * m.width + 1], at(1, 1));
+  EXPECT_TRUE(std::isinf(early[1 * m.width + 3]));
+  // A target off the map is never settled: the search runs to the end.
+  const std::vector<double> full = freePathDistances(m, 0, GridCell{0, 0}, {GridCell{-1, 0}});
+  EXPECT_DOUBLE_EQ(full[1 * m.width + 3], at(3, 1));
   // A start that is not free gives nothing.
   EXPECT_TRUE(freePathDistances(m, 0, GridCell{1, 3}).empty());
   EXPECT_TRUE(freePathDistances(m, 0, GridCell{9, 0}).empty());

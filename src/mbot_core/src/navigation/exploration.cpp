@@ -360,47 +360,47 @@ void FrontierExplorer::orderAsTour(const common::OccupancyMap& map, const geomet
                                    std::vector<Candidate>* candidates) const {
   std::vector<Candidate>& out = *candidates;
   const int max_free = options_.frontier.max_free_value;
-  const std::vector<double> from_robot = freePathDistances(map, max_free, result.start_cell);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  auto cellOf = [&](const Candidate& c) { return worldToCell(map, c.x_m, c.y_m); };
+  auto at = [&](const std::vector<double>& field, const Candidate& c) {
+    const GridCell cell = cellOf(c);
+    if (field.empty() || !map.inBounds(cell.col, cell.row)) return kInf;
+    return field[static_cast<size_t>(cell.row) * map.width + cell.col];
+  };
+  // Each search stops once the cells it is asked about are settled.
+  std::vector<GridCell> cells;
+  for (const Candidate& c : out) cells.push_back(cellOf(c));
+  const std::vector<double> from_robot = freePathDistances(map, max_free, result.start_cell, cells);
   if (from_robot.empty()) return;
-  auto cellIndex = [&](const Candidate& c) -> std::optional<size_t> {
-    const GridCell cell = worldToCell(map, c.x_m, c.y_m);
-    if (!map.inBounds(cell.col, cell.row)) return std::nullopt;
-    return static_cast<size_t>(cell.row) * map.width + cell.col;
-  };
-  auto robotCost = [&](const Candidate& c) {
-    const std::optional<size_t> i = cellIndex(c);
-    const double d = i ? from_robot[*i] : std::numeric_limits<double>::infinity();
+  std::vector<double> robot_cost;
+  for (const Candidate& c : out) {
     const double bearing = std::atan2(c.y_m - robot.y, c.x_m - robot.x);
-    return d + options_.turn_cost_m_per_rad * std::abs(geometry::angleDiff(bearing, robot.theta));
-  };
+    robot_cost.push_back(at(from_robot, c) +
+                         options_.turn_cost_m_per_rad *
+                             std::abs(geometry::angleDiff(bearing, robot.theta)));
+  }
   // The tour runs over the kExactTourMax nearest (by path); farther ones follow, nearest first.
   // They would only change where the tour ends, rarely its first stop.
-  std::stable_sort(out.begin(), out.end(), [&](const Candidate& a, const Candidate& b) {
-    return robotCost(a) < robotCost(b);
-  });
+  std::vector<size_t> by_cost(out.size());
+  for (size_t i = 0; i < by_cost.size(); ++i) by_cost[i] = i;
+  std::stable_sort(by_cost.begin(), by_cost.end(),
+                   [&](size_t a, size_t b) { return robot_cost[a] < robot_cost[b]; });
   const size_t n = std::min(out.size(), static_cast<size_t>(kExactTourMax));
+  std::vector<GridCell> near;
+  for (size_t k = 0; k < n; ++k) near.push_back(cells[by_cost[k]]);
   std::vector<double> start_cost(n);
   std::vector<std::vector<double>> cost(n, std::vector<double>(n, 0.0));
   for (size_t i = 0; i < n; ++i) {
-    start_cost[i] = robotCost(out[i]);
-    const std::optional<size_t> ci = cellIndex(out[i]);
-    const std::vector<double> from_i =
-        ci ? freePathDistances(
-                 map, max_free,
-                 GridCell{static_cast<int>(*ci % map.width), static_cast<int>(*ci / map.width)})
-           : std::vector<double>{};
+    start_cost[i] = robot_cost[by_cost[i]];
+    const std::vector<double> from_i = freePathDistances(map, max_free, near[i], near);
     for (size_t j = 0; j < n; ++j) {
-      const std::optional<size_t> cj = cellIndex(out[j]);
-      cost[i][j] = i == j                    ? 0.0
-                   : (from_i.empty() || !cj) ? std::numeric_limits<double>::infinity()
-                                             : options_.tour_later_weight * from_i[*cj];
+      if (i != j) cost[i][j] = options_.tour_later_weight * at(from_i, out[by_cost[j]]);
     }
   }
-  const std::vector<int> order = shortestOpenTour(start_cost, cost);
   std::vector<Candidate> toured;
   toured.reserve(out.size());
-  for (const int i : order) toured.push_back(out[i]);
-  for (size_t i = n; i < out.size(); ++i) toured.push_back(out[i]);
+  for (const int k : shortestOpenTour(start_cost, cost)) toured.push_back(out[by_cost[k]]);
+  for (size_t k = n; k < out.size(); ++k) toured.push_back(out[by_cost[k]]);
   out = std::move(toured);
 }
 

@@ -64,7 +64,7 @@ std::vector<int> exactTour(const std::vector<double>& start_cost,
 }  // namespace
 
 std::vector<double> freePathDistances(const common::OccupancyMap& map, int max_free_value,
-                                      GridCell start) {
+                                      GridCell start, const std::vector<GridCell>& targets) {
   const int w = map.width;
   const int h = map.height;
   auto isFree = [&](int col, int row) {
@@ -83,10 +83,24 @@ std::vector<double> freePathDistances(const common::OccupancyMap& map, int max_f
   constexpr int kDc[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   constexpr int kDr[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   const double diagonal = std::sqrt(2.0) * res;
+  // Targets not settled yet (off-map ones never are: the search then runs to the end).
+  std::vector<int> pending;
+  for (const GridCell& t : targets)
+    pending.push_back(map.inBounds(t.col, t.row) ? t.row * w + t.col : -1);
+  size_t left = pending.size();
   while (!queue.empty()) {
     const auto [d, i] = queue.top();
     queue.pop();
     if (d > dist[i]) continue;
+    if (!targets.empty()) {
+      for (int& p : pending) {
+        if (p == i) {
+          p = -2;  // settled
+          --left;
+        }
+      }
+      if (left == 0) break;
+    }
     const int col = i % w;
     const int row = i / w;
     for (int k = 0; k < 8; ++k) {

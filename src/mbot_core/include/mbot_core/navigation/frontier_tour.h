@@ -17,9 +17,10 @@ namespace mbot::navigation {
 
 // Path length (m) from `start` to every cell over free cells (0 <= value <= max_free_value),
 // +infinity where unreachable; row-major like the map. Empty when start is off the map or not
-// free.
+// free. With `targets` the search stops once all of them are settled (their distances are
+// final; farther cells may be left at +infinity).
 std::vector<double> freePathDistances(const common::OccupancyMap& map, int max_free_value,
-                                      GridCell start);
+                                      GridCell start, const std::vector<GridCell>& targets = {});
 
 // The visiting order (indices into the points) of the shortest open path that starts at the
 // robot and visits every point once: start_cost[i] is the cost robot -> i, cost[i][j] point i ->
