@@ -4,7 +4,7 @@ mission_report's summary and checks it: explored to the end (frontier_explorer d
 99 % of the reachable free space known, no collision, the robot back within 0.05 m of its start,
 the map saved as PGM + YAML and the PNG drawn, the map's walls where the world's are (wall
 precision >= ~min_wall_precision, 0.98 unless the test says otherwise; no free cell outside the
-world). Prints the summary."""
+world, or at most ~max_free_outside_world). Prints the summary."""
 import json
 import os
 import unittest
@@ -18,6 +18,7 @@ class ExploreTest(unittest.TestCase):
     def test_exploration_completes(self):
         rospy.init_node('explore_test')
         min_wall_precision = rospy.get_param('~min_wall_precision', 0.98)
+        max_free_outside = rospy.get_param('~max_free_outside_world', 0)
         msg = rospy.wait_for_message('mission_report/summary', String,
                                      timeout=rospy.get_param('~timeout_s', 850.0))
         r = json.loads(msg.data)
@@ -34,7 +35,7 @@ class ExploreTest(unittest.TestCase):
         self.assertIsNotNone(r['coverage_99_s'])
         self.assertGreater(r['path_length_m'], 5.0)
         self.assertGreaterEqual(r['wall_precision'], min_wall_precision)
-        self.assertEqual(r['free_outside_world'], 0)
+        self.assertLessEqual(r['free_outside_world'], max_free_outside)
         self.assertTrue(r['map_file'] and os.path.exists(r['map_file']), r['map_file'])
         self.assertTrue(os.path.exists(os.path.splitext(r['map_file'])[0] + '.pgm'))
         self.assertTrue(r['png_file'] and os.path.getsize(r['png_file']) > 10000)

@@ -6,3 +6,10 @@
 # 0.878 without the back end, the same coverage (>= 99.7 %) and no collision.
 mbot_slam:
   backend: graph
+# explore.launch's 10 m mapping range holds here too: wing seeds 1-3 done in 162.9 / 170.3 /
+# 156.5 s, wall precision 0.934 / 0.926 / 0.919, against 171.6 s and 0.870 with 5 m (seed 1).
+# The nearest frontier first, not frontier_explorer.yaml's tour: in the wing (seed 1, with
+# explore.launch's 10 m mapping range) the tour zigzagged between the two sides of a separating
+# wall, done 286.0 s and 84.5 m of path against 162.9 s and 55.1 m nearest first.
+frontier_explorer:
+  frontier_order: nearest_centroid

@@ -20,6 +20,9 @@
   <arg name="report_file" default="" doc="also write the summary as JSON here"/>
   <arg name="timeout_s" default="900" doc="give up after this much sim time"/>
   <arg name="exit_when_done" default="true" doc="shut everything down after the report"/>
+  <arg name="slam_max_range_m" default="10.0" doc="mbot_slam's max_range_m while exploring (its
+       mbot_slam.yaml has 5 m): rooms are mapped from their doorways, along a corridor from its
+       end (launch_docs/explore.md: office 314-340 -> 294-305 s to done)"/>
   <arg name="params_file" default="" doc="optional YAML of node parameters loaded last (overrides
        the config files), e.g. {frontier_explorer: {goal_reached_radius_m: 0.3}}"/>
 
@@ -34,6 +37,8 @@
     <arg name="port" value="$(arg port)"/>
     <arg name="headless" value="$(arg headless)"/>
   </include>
+
+  <param name="mbot_slam/max_range_m" value="$(arg slam_max_range_m)"/>
 
   <node pkg="mbot_navigation" type="frontier_explorer" name="frontier_explorer" output="screen"
         respawn="true">
