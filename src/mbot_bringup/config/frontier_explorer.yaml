@@ -40,9 +40,10 @@ goal_frontier_seen_fraction: 1.0  # drop a goal once this fraction of its fronti
 # nearest_centroid, shortest_path (the detector's path distance to the target) or tour: the first
 # stop of the shortest open tour from the robot through the 12 nearest candidates (path distances
 # over free cells), its later legs weighted by tour_later_weight (1 = the shortest tour, 0 =
-# nearest by path). With explore.launch's 10 m mapping range: office 294-305 -> 266-271 s to
-# done (seeds 1, 2); maze unchanged (46.6 -> 47.3 s mean); the full tour (1.0) 248 s in the
-# office but 67.8 s in the maze (it defers a near frontier and new ones appear meanwhile).
+# nearest by path). With explore.launch's 10 m mapping range: office 294-305 -> 266-293 s to
+# done (seeds 1-3; nearest first measured on seeds 1, 2); maze unchanged (46.6 -> 47.3 s mean);
+# the full tour (1.0) 248 s in the office but 67.8 s in the maze (it defers a near frontier and
+# new ones appear meanwhile).
 frontier_order: tour
 tour_later_weight: 0.3
 finish_confirm_s: 1.0             # "no frontier left" must hold this long before going home

@@ -255,7 +255,7 @@ bool FrontierExplorer::usable(double x_m, double y_m, const common::OccupancyMap
 
 std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
     const common::OccupancyMap& map, const geometry::Pose2D& robot,
-    const NavigablePredicate& navigable, const FrontierResult& result) const {
+    const NavigablePredicate& navigable, const FrontierResult& result, bool ordered) const {
   const int max_free = options_.frontier.max_free_value;
   auto isFree = [&](int col, int row) {
     const int v = map.at(col, row);
@@ -322,6 +322,7 @@ std::vector<FrontierExplorer::Candidate> FrontierExplorer::candidates(
       out.push_back(Candidate{f.target.x, f.target.y, &f, false});
     }
   }
+  if (!ordered) return out;
   if (options_.order == FrontierOrder::kTour && out.size() > 1) {
     orderAsTour(map, robot, result, &out);
   } else if (options_.order == FrontierOrder::kShortestPath || options_.turn_cost_m_per_rad > 0.0) {
@@ -361,21 +362,20 @@ void FrontierExplorer::orderAsTour(const common::OccupancyMap& map, const geomet
   std::vector<Candidate>& out = *candidates;
   const int max_free = options_.frontier.max_free_value;
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  auto cellOf = [&](const Candidate& c) { return worldToCell(map, c.x_m, c.y_m); };
-  auto at = [&](const std::vector<double>& field, const Candidate& c) {
-    const GridCell cell = cellOf(c);
+  auto at = [&](const std::vector<double>& field, GridCell cell) {
     if (field.empty() || !map.inBounds(cell.col, cell.row)) return kInf;
     return field[static_cast<size_t>(cell.row) * map.width + cell.col];
   };
   // Each search stops once the cells it is asked about are settled.
   std::vector<GridCell> cells;
-  for (const Candidate& c : out) cells.push_back(cellOf(c));
+  for (const Candidate& c : out) cells.push_back(worldToCell(map, c.x_m, c.y_m));
   const std::vector<double> from_robot = freePathDistances(map, max_free, result.start_cell, cells);
   if (from_robot.empty()) return;
   std::vector<double> robot_cost;
-  for (const Candidate& c : out) {
+  for (size_t i = 0; i < out.size(); ++i) {
+    const Candidate& c = out[i];
     const double bearing = std::atan2(c.y_m - robot.y, c.x_m - robot.x);
-    robot_cost.push_back(at(from_robot, c) +
+    robot_cost.push_back(at(from_robot, cells[i]) +
                          options_.turn_cost_m_per_rad *
                              std::abs(geometry::angleDiff(bearing, robot.theta)));
   }
@@ -394,7 +394,7 @@ void FrontierExplorer::orderAsTour(const common::OccupancyMap& map, const geomet
     start_cost[i] = robot_cost[by_cost[i]];
     const std::vector<double> from_i = freePathDistances(map, max_free, near[i], near);
     for (size_t j = 0; j < n; ++j) {
-      if (i != j) cost[i][j] = options_.tour_later_weight * at(from_i, out[by_cost[j]]);
+      if (i != j) cost[i][j] = options_.tour_later_weight * at(from_i, near[j]);
     }
   }
   std::vector<Candidate> toured;
@@ -668,7 +668,7 @@ void FrontierExplorer::stepReturningHome(const common::OccupancyMap& map,
     return;
   }
   if (options_.resume_on_new_frontier && step->frontiers.status == FrontierStatus::kOk) {
-    if (!candidates(map, robot, navigable, step->frontiers).empty()) {
+    if (!candidates(map, robot, navigable, step->frontiers, /*ordered=*/false).empty()) {
       const std::optional<Goal> home_goal = goal_;
       goal_.reset();
       chooseFrontier(map, robot, navigable, step->frontiers, now_s, plan, step);

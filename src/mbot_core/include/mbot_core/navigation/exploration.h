@@ -253,9 +253,11 @@ class FrontierExplorer {
   bool usable(double x_m, double y_m, const common::OccupancyMap& map,
               const geometry::Pose2D& robot) const;
   // Goal candidates in trial order (frontiers nearest centroid first, one candidate each).
+  // ordered = false: the same candidates unordered (enough to ask whether there are any; the
+  // tour's path searches are skipped).
   std::vector<Candidate> candidates(const common::OccupancyMap& map, const geometry::Pose2D& robot,
                                     const NavigablePredicate& navigable,
-                                    const FrontierResult& result) const;
+                                    const FrontierResult& result, bool ordered = true) const;
   // FrontierOrder::kTour: reorders the candidates by the shortest open tour from the robot.
   void orderAsTour(const common::OccupancyMap& map, const geometry::Pose2D& robot,
                    const FrontierResult& result, std::vector<Candidate>* candidates) const;
