@@ -351,5 +351,49 @@ TEST(MappingMapper, ProtectedWallCellsSurviveGrazingHitRays) {
   }
 }
 
+// A face first seen from afar, one cell off (cell (3, 2)), then from nearer through that cell to
+// the true face behind it (cell (4, 2)): with l_occ_range_m the two far hits add
+// 3.5 * 1.5 / 3.2 each, stay below protect_log_odds and the nearer rays clear the cell; without
+// it they protect it for good.
+TEST(MappingMapper, FarHitsAddLessSoNearerRaysClearThem) {
+  MapperOptions o = mapperOptions();
+  o.max_range_m = 5.0;
+  o.protect_log_odds = 5.0f;
+  o.l_occ_range_m = 1.5;
+  MapperOptions bad = o;
+  bad.l_occ_range_m = -1.0;
+  EXPECT_NE(bad.validate().find("l_occ_range_m"), std::string::npos);
+  bad.l_occ_range_m = std::numeric_limits<double>::infinity();
+  EXPECT_NE(bad.validate().find("l_occ_range_m"), std::string::npos);
+  MapperOptions off = o;
+  off.l_occ_range_m = 0.0;
+  const float far = 3.5f * 1.5f / 3.2f;
+  const geometry::Pose2D laser{0.5, 2.5, 0.0};
+  for (const bool scaled : {true, false}) {
+    common::LogOddsGrid grid = grid5x5();
+    Mapper mapper(scaled ? o : off);
+    for (int i = 0; i < 2; ++i) {
+      mapper.integrateScan(laser, {3.2f}, 0.0, 0.0, kRangeMin, kRangeMax, &grid);
+    }
+    EXPECT_FLOAT_EQ(grid.at(3, 2), scaled ? 2 * far : 7.0f) << scaled;
+    for (int i = 0; i < 4; ++i) {
+      mapper.integrateScan(laser, {4.2f}, 0.0, 0.0, kRangeMin, kRangeMax, &grid);
+    }
+    EXPECT_FLOAT_EQ(grid.at(3, 2), scaled ? 2 * far - 4.0f : 7.0f) << scaled;
+    if (scaled) {
+      EXPECT_LT(grid.at(3, 2), 0.0f) << "the off cell is free again";
+    }
+    EXPECT_FLOAT_EQ(grid.at(4, 2), scaled ? 4 * (3.5f * 1.5f / 4.2f) : 10.0f) << scaled;  // clamped
+  }
+  // A hit within l_occ_range_m adds l_occ; integrateRays scales by the segment's length.
+  common::LogOddsGrid grid = grid5x5();
+  Mapper mapper(o);
+  mapper.integrateScan(laser, {1.2f}, 0.0, 0.0, kRangeMin, kRangeMax, &grid);
+  EXPECT_FLOAT_EQ(grid.at(1, 2), 3.5f);
+  common::LogOddsGrid by_rays = grid5x5();
+  mapper.integrateRays(laser, raysOf({{0.0f, 0.0f, 3.2f, 0.0f, true}}), &by_rays);
+  EXPECT_FLOAT_EQ(by_rays.at(3, 2), far);
+}
+
 }  // namespace
 }  // namespace mbot::slam

@@ -23,6 +23,9 @@ std::string MapperOptions::validate(const std::string& prefix) const {
   if (!std::isfinite(protect_log_odds) || protect_log_odds < 0.0f) {
     return prefix + "protect_log_odds must be finite and >= 0 (0 = off)";
   }
+  if (!std::isfinite(l_occ_range_m) || l_occ_range_m < 0.0) {
+    return prefix + "l_occ_range_m must be finite and >= 0 (0 = off)";
+  }
   return "";
 }
 
@@ -73,7 +76,7 @@ ScanIntegrationStats Mapper::integrateScan(const geometry::Pose2D& laser_pose_in
     grid->worldToCell(laser_pose_in_map.x + length * std::cos(bearing),
                       laser_pose_in_map.y + length * std::sin(bearing), &end_col, &end_row);
 
-    traceRay(laser_col, laser_row, end_col, end_row, hit, grid);
+    traceRay(laser_col, laser_row, end_col, end_row, hit, hitLogOdds(r), grid);
     if (hit) ++stats.rays_hit;
     ++stats.rays_used;
   }
@@ -108,7 +111,8 @@ ScanIntegrationStats Mapper::integrateRays(const geometry::Pose2D& body_pose_in_
     int end_row = 0;
     grid->worldToCell(ox, oy, &origin_col, &origin_row);
     grid->worldToCell(ex, ey, &end_col, &end_row);
-    traceRay(origin_col, origin_row, end_col, end_row, hit, grid);
+    traceRay(origin_col, origin_row, end_col, end_row, hit,
+             hitLogOdds(std::hypot(ex - ox, ey - oy)), grid);
     if (hit) ++stats.rays_hit;
     ++stats.rays_used;
   }
@@ -163,8 +167,15 @@ common::CellBox Mapper::rayCells(const geometry::Pose2D& body_pose_in_map,
   return box;
 }
 
+float Mapper::hitLogOdds(double range_m) const {
+  if (options_.l_occ_range_m > 0.0 && range_m > options_.l_occ_range_m) {
+    return static_cast<float>(options_.l_occ * (options_.l_occ_range_m / range_m));
+  }
+  return options_.l_occ;
+}
+
 void Mapper::traceRay(int origin_col, int origin_row, int end_col, int end_row, bool hit,
-                      common::LogOddsGrid* grid) {
+                      float l_hit, common::LogOddsGrid* grid) {
   common::bresenhamLine(origin_col, origin_row, end_col, end_row, &ray_cells_);
   // update() ignores out-of-grid cells, which clips the ray. The line is at most
   // max_range_m / resolution cells long, so walking its off-grid part is cheap.
@@ -179,7 +190,7 @@ void Mapper::traceRay(int origin_col, int origin_row, int end_col, int end_row, 
     if (protect && l >= options_.protect_log_odds) continue;
     grid->update(col, row, options_.l_free);
   }
-  if (hit) grid->update(end_col, end_row, options_.l_occ);
+  if (hit) grid->update(end_col, end_row, l_hit);
 }
 
 }  // namespace mbot::slam

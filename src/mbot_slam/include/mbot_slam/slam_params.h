@@ -225,6 +225,7 @@ void visitParams(SlamNodeOptions* o, Visitor& v) {
   v.real("l_occ", &s.mapper.l_occ, 0.0, 1000.0, true);
   v.real("l_free", &s.mapper.l_free, -1000.0, 0.0, true);
   v.real("protect_log_odds", &s.mapper.protect_log_odds, 0.0, 1000.0, false);
+  v.real("l_occ_range_m", &s.mapper.l_occ_range_m, 0.0, 1000.0, false);
   v.real("map_update_min_dist_m", &s.map_update_min_dist_m, 0.0, 100.0, true);
   v.real("map_update_min_angle_rad", &s.map_update_min_angle_rad, 0.0, 10.0, true);
 }

@@ -31,6 +31,11 @@ struct MapperOptions {
   // above the grid's occupied threshold. (A protected cell is never cleared again: fine for
   // static worlds, keep it off where obstacles move.)
   float protect_log_odds = 0.0f;
+  // A hit farther than this adds l_occ * l_occ_range_m / range instead of l_occ: the end point
+  // of a long ray is less sure (a heading error of e rad puts it range * e off; 0.005 rad is 5 cm,
+  // a cell, at 10 m), so a far hit alone cannot lift a cell past protect_log_odds before nearer
+  // rays clear it. 0 = every hit adds l_occ (the seed's model). >= 0.
+  double l_occ_range_m = 0.0;
 
   // Empty when valid, else a message naming the first bad field (prefix + field name).
   std::string validate(const std::string& prefix = "") const;
@@ -96,8 +101,11 @@ class Mapper {
                   double* oy, double* ex, double* ey, bool* hit) const;
 
   // The shared inverse sensor model for one ray between two cells (see integrateScan).
-  void traceRay(int origin_col, int origin_row, int end_col, int end_row, bool hit,
+  // A hit's end cell gets hitLogOdds(range).
+  void traceRay(int origin_col, int origin_row, int end_col, int end_row, bool hit, float l_hit,
                 common::LogOddsGrid* grid);
+  // l_occ, scaled down beyond l_occ_range_m.
+  float hitLogOdds(double range_m) const;
 
   const MapperOptions options_;
   std::vector<std::pair<int, int>> ray_cells_;  // reused across rays and scans
