@@ -144,6 +144,6 @@ l_free: -1.0
 protect_log_odds: 6.0        # rays no longer clear cells above this (confirmed walls; 0 = off)
 l_occ_range_m: 2.5          # a hit farther than this adds l_occ * 2.5 / range (0 = always l_occ): its end point
                             #   is range x heading error off, so far hits alone cannot protect a cell one
-                            #   off the wall (explore's 10 m office maps: wall precision 0.962-0.981 -> 0.995-0.998)
+                            #   off the wall (explore.launch at 10 m: office wall precision 0.968-0.976 -> 0.998-1.000)
 map_update_min_dist_m: 0.0  # slam: map a scan only after this much motion (0 = every scan)
 map_update_min_angle_rad: 0.0
