@@ -99,9 +99,9 @@ ScanIntegrationStats Mapper::integrateRays(const geometry::Pose2D& body_pose_in_
   const double px = body_pose_in_map.x;
   const double py = body_pose_in_map.y;
   for (const common::LaserRay& ray : rays.rays) {
-    double ox = 0.0, oy = 0.0, ex = 0.0, ey = 0.0;
+    double ox = 0.0, oy = 0.0, ex = 0.0, ey = 0.0, range = 0.0;
     bool hit = false;
-    if (!raySegment(c, s, px, py, ray, &ox, &oy, &ex, &ey, &hit)) {
+    if (!raySegment(c, s, px, py, ray, &ox, &oy, &ex, &ey, &hit, &range)) {
       ++stats.rays_skipped;
       continue;
     }
@@ -111,8 +111,7 @@ ScanIntegrationStats Mapper::integrateRays(const geometry::Pose2D& body_pose_in_
     int end_row = 0;
     grid->worldToCell(ox, oy, &origin_col, &origin_row);
     grid->worldToCell(ex, ey, &end_col, &end_row);
-    traceRay(origin_col, origin_row, end_col, end_row, hit,
-             hitLogOdds(std::hypot(ex - ox, ey - oy)), grid);
+    traceRay(origin_col, origin_row, end_col, end_row, hit, hitLogOdds(range), grid);
     if (hit) ++stats.rays_hit;
     ++stats.rays_used;
   }
@@ -120,7 +119,8 @@ ScanIntegrationStats Mapper::integrateRays(const geometry::Pose2D& body_pose_in_
 }
 
 bool Mapper::raySegment(double c, double s, double px, double py, const common::LaserRay& ray,
-                        double* ox, double* oy, double* ex, double* ey, bool* hit) const {
+                        double* ox, double* oy, double* ex, double* ey, bool* hit,
+                        double* range) const {
   if (!std::isfinite(ray.origin_x) || !std::isfinite(ray.origin_y) || !std::isfinite(ray.end_x) ||
       !std::isfinite(ray.end_y)) {
     return false;
@@ -129,6 +129,7 @@ bool Mapper::raySegment(double c, double s, double px, double py, const common::
   double dy = static_cast<double>(ray.end_y) - ray.origin_y;
   const double length = std::hypot(dx, dy);
   if (length < options_.min_range_m - kRangeSlackM) return false;
+  *range = length;
   *hit = ray.hit;
   if (length > options_.max_range_m + kRangeSlackM) {  // as integrateScan: beyond = no return
     dx *= options_.max_range_m / length;
@@ -153,9 +154,10 @@ common::CellBox Mapper::rayCells(const geometry::Pose2D& body_pose_in_map,
   const double c = std::cos(body_pose_in_map.theta);
   const double s = std::sin(body_pose_in_map.theta);
   for (const common::LaserRay& ray : rays.rays) {
-    double ox = 0.0, oy = 0.0, ex = 0.0, ey = 0.0;
+    double ox = 0.0, oy = 0.0, ex = 0.0, ey = 0.0, range = 0.0;
     bool hit = false;
-    if (!raySegment(c, s, body_pose_in_map.x, body_pose_in_map.y, ray, &ox, &oy, &ex, &ey, &hit)) {
+    if (!raySegment(c, s, body_pose_in_map.x, body_pose_in_map.y, ray, &ox, &oy, &ex, &ey, &hit,
+                    &range)) {
       continue;
     }
     int col = 0, row = 0;

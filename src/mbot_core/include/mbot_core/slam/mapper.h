@@ -96,9 +96,10 @@ class Mapper {
                            const common::LogOddsGrid& grid) const;
 
  private:
-  // The map-frame segment of one prepared ray under integrateRays' rules; false when skipped.
+  // The map-frame segment of one prepared ray under integrateRays' rules and *range, the ray's
+  // length as measured (before shortening to max_range_m); false when skipped.
   bool raySegment(double c, double s, double px, double py, const common::LaserRay& ray, double* ox,
-                  double* oy, double* ex, double* ey, bool* hit) const;
+                  double* oy, double* ex, double* ey, bool* hit, double* range) const;
 
   // The shared inverse sensor model for one ray between two cells (see integrateScan).
   // A hit's end cell gets hitLogOdds(range).
