@@ -10,7 +10,7 @@ Waits for frontier_explorer's status `done` (or `failed`, or ~timeout_s of sim t
   - and reports in the JSON what a comparison of explorers needs: `explore_done_s` (sim time
     from the first exploring status until the explorer first leaves exploring, i.e. starts home
     or stops), `coverage_99_s` (until 99 % of the reachable free space was known; sampled every
-    2 s of sim time), `path_length_m` (ground truth) and, with ~world_file, `wall_precision`
+    2 s of sim time; `coverage_90_s` and `coverage_95_s` likewise), `path_length_m` (ground truth) and, with ~world_file, `wall_precision`
     (map_agreement's share of occupied map cells within 1.5 cells of a world wall),
   - publishes the numbers as JSON on ~summary (std_msgs/String, latched), writes ~report_file,
   - and exits when ~exit_when_done (the launch file marks it required: everything shuts down).
@@ -121,7 +121,8 @@ class MissionReport:
         self.status = None
         self.started = None
         self.explore_done = None  # when the explorer first left `exploring`
-        self.coverage_99 = None   # when 99 % of the reachable free space was first known
+        # When 90, 95 and 99 % of the reachable free space were first known (sim time).
+        self.coverage_at = {0.90: None, 0.95: None, 0.99: None}
         self.reach = None         # (xs, ys) of the reachable free world cells, computed once
         self.map = None
         self.truth = []   # (t, x, y)
@@ -165,16 +166,20 @@ class MissionReport:
         self.trajectory = msg
 
     def sample_coverage(self, now):
-        """Records when 99 % of the reachable free space is first known (needs ~world_file)."""
+        """Records when 90, 95 and 99 % of the reachable free space are first known (needs
+        ~world_file)."""
         with self.lock:
             m, started = self.map, self.started
-        if m is None or started is None or self.coverage_99 is not None or not self.world_file:
+        pending = [f for f, t in self.coverage_at.items() if t is None]
+        if m is None or started is None or not pending or not self.world_file:
             return
         if self.reach is None:
             self.reach = reachable_cells(map_agreement.load(self.world_file), self.home,
                                          self.clearance_m)
-        if known_fraction(self.reach[0], self.reach[1], m) >= 0.99:
-            self.coverage_99 = now
+        known = known_fraction(self.reach[0], self.reach[1], m)
+        for f in pending:
+            if known >= f:
+                self.coverage_at[f] = now
 
     def wait(self):
         rate = rospy.Rate(5)
@@ -271,8 +276,9 @@ class MissionReport:
             r['collisions'] = self.collisions
             r['explore_done_s'] = (round((self.explore_done - start).to_sec(), 1)
                                    if start and self.explore_done else None)
-            r['coverage_99_s'] = (round((self.coverage_99 - start).to_sec(), 1)
-                                  if start and self.coverage_99 else None)
+            for f, t in self.coverage_at.items():
+                r['coverage_%d_s' % round(100 * f)] = (round((t - start).to_sec(), 1)
+                                                       if start and t else None)
             r['path_length_m'] = round(path_length(self.truth), 2) if self.truth else None
             if self.truth and self.slam is not None:
                 p = self.slam.pose.pose.position
