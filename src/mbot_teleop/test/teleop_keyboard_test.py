@@ -5,6 +5,11 @@ Types at it like a terminal with auto-repeat does and checks /cmd_vel: 10 Hz whi
 one zero on release and on space, nothing while idle, speed keys, and that the terminal is put
 back (canonical mode, echo) on SIGINT. Also: no terminal, or a bad parameter, stops it with a
 message.
+
+The exact timing of a held key (repeat delay, repeat timeout) is KeyHold's, unit-tested with
+injected time (key_mapping_test.cpp); here the bounds are loose, for a loaded machine: the
+teleop under test waits 0.3 s for a repeat instead of 0.15 s, so the typing thread may lag that
+much behind its 33 ms repeats without a release being seen.
 """
 import os
 import signal
@@ -19,6 +24,7 @@ import rostest
 from geometry_msgs.msg import Twist
 
 PKG = 'mbot_teleop'
+REPEAT_TIMEOUT_S = 0.3  # the teleop under test's repeat_key_timeout_s (default 0.15)
 
 
 class Teleop:
@@ -105,6 +111,7 @@ class TeleopKeyboardTest(unittest.TestCase):
         return teleop
 
     def test_keys_drive_release_stops_and_sigint_restores_the_terminal(self):
+        rospy.set_param('/teleop_under_test/repeat_key_timeout_s', REPEAT_TIMEOUT_S)
         teleop = self.start('teleop_under_test')
         lflag_before = termios.ICANON | termios.ECHO
 
@@ -116,16 +123,18 @@ class TeleopKeyboardTest(unittest.TestCase):
         held = [m for m in self.since(t0) if m[0] < t_release]
         self.assertTrue(held, 'nothing published while a key was held')
         self.assertTrue(all(m[1:] == (0.2, 0.0) for m in held), held)
-        self.assertGreaterEqual(len(held), 15, held)
-        self.assertLessEqual(len(held), 25, held)
+        self.assertGreaterEqual(len(held), 10, held)
+        self.assertLessEqual(len(held), 30, held)
         # The last repeat came just before t_release; the key counts as held for up to
-        # repeat_key_timeout_s (0.15 s) after it, then exactly one zero, then silence.
+        # repeat_key_timeout_s after it, then exactly one zero, then silence.
+        time.sleep(REPEAT_TIMEOUT_S)
         after = self.since(t_release)
         zeros = [m for m in after if m[1:] == (0.0, 0.0)]
         self.assertEqual(len(zeros), 1, 'one stop on release, then silence: %s' % after)
         self.assertEqual(after[-1], zeros[0], after)
-        self.assertLess(zeros[0][0] - t_release, 0.35, 'release noticed too late')
-        self.assertTrue(all(m[0] - t_release < 0.2 for m in after if m[1:] == (0.2, 0.0)), after)
+        self.assertLess(zeros[0][0] - t_release, REPEAT_TIMEOUT_S + 0.5, 'release noticed too late')
+        self.assertTrue(all(m[0] - t_release < REPEAT_TIMEOUT_S + 0.3
+                            for m in after if m[1:] == (0.2, 0.0)), after)
 
         # One tap of 'j': turn left (1.0 rad/s) until the first-key timeout, then stop.
         t1 = time.time()
@@ -148,7 +157,7 @@ class TeleopKeyboardTest(unittest.TestCase):
         self.assertEqual(moves[0][1:], (-0.22, 1.1), moves)
         stops = [m for m in moves if m[0] >= t_space]
         self.assertTrue(stops and stops[0][1:] == (0.0, 0.0), moves)
-        self.assertLess(stops[0][0] - t_space, 0.1)
+        self.assertLess(stops[0][0] - t_space, 0.5)
 
         # Hold a key and interrupt: a last zero, exit 0, terminal back in canonical echo mode.
         t3 = time.time()
