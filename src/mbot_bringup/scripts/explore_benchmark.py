@@ -22,7 +22,8 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 
 COLUMNS = [('explore_done_s', 'done (s)', '%.1f'), ('time_s', 'total (s)', '%.1f'),
-           ('coverage_95_s', '95 % (s)', '%.1f'), ('coverage_99_s', '99 % (s)', '%.1f'), ('reachable_known_fraction', 'coverage', '%.3f'),
+           ('coverage_95_s', '95 % (s)', '%.1f'), ('coverage_99_s', '99 % (s)', '%.1f'),
+           ('reachable_known_fraction', 'coverage', '%.3f'),
            ('collisions', 'collisions', '%d'), ('path_length_m', 'path (m)', '%.1f'),
            ('wall_precision', 'wall precision', '%.3f'), ('home_error_m', 'home (m)', '%.3f')]
 

@@ -10,8 +10,9 @@ Waits for frontier_explorer's status `done` (or `failed`, or ~timeout_s of sim t
   - and reports in the JSON what a comparison of explorers needs: `explore_done_s` (sim time
     from the first exploring status until the explorer first leaves exploring, i.e. starts home
     or stops), `coverage_99_s` (until 99 % of the reachable free space was known; sampled every
-    2 s of sim time; `coverage_90_s` and `coverage_95_s` likewise), `path_length_m` (ground truth) and, with ~world_file, `wall_precision`
-    (map_agreement's share of occupied map cells within 1.5 cells of a world wall),
+    2 s of sim time; `coverage_90_s` and `coverage_95_s` likewise), `path_length_m` (ground
+    truth) and, with ~world_file, `wall_precision` (map_agreement's share of occupied map cells
+    within 1.5 cells of a world wall),
   - publishes the numbers as JSON on ~summary (std_msgs/String, latched), writes ~report_file,
   - and exits when ~exit_when_done (the launch file marks it required: everything shuts down).
 
