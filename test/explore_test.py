@@ -34,6 +34,11 @@ class ExploreTest(unittest.TestCase):
         self.assertLessEqual(r['explore_done_s'], r['time_s'])
         self.assertIsNotNone(r['coverage_99_s'])
         self.assertGreater(r['path_length_m'], 5.0)
+        # The drive until exploration done is a part of the whole, driven at no more than the
+        # controller's 0.25 m/s (plus a margin for the simulated wheels' overshoot).
+        self.assertGreater(r['path_to_done_m'], 2.0)
+        self.assertLessEqual(r['path_to_done_m'], r['path_length_m'])
+        self.assertLessEqual(r['path_to_done_m'], 0.27 * r['explore_done_s'])
         self.assertGreaterEqual(r['wall_precision'], min_wall_precision)
         self.assertLessEqual(r['free_outside_world'], max_free_outside)
         self.assertTrue(r['map_file'] and os.path.exists(r['map_file']), r['map_file'])

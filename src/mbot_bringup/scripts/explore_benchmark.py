@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Runs exploration missions (explore.launch, headless, on mbot_sim) over worlds and seeds and
 prints one table: per world and seed the time to exploration done, the total (with the return
-home), the time to 99 % of the reachable free space, coverage, collisions, path length, the wall
-precision of the map left and the distance from home; then the mean per world.
+home), the times to 95 and 99 % of the reachable free space, coverage, collisions, the path
+driven until exploration done (over 0.25 m/s: the fastest that route could be done) and in all,
+the wall precision of the map left and the distance from home; then the mean per world.
 
     explore_benchmark.py --worlds maze office --seeds 1 2 3 [--rtf 1] [--jobs 1] [--out DIR]
 
@@ -24,7 +25,8 @@ from concurrent.futures import ThreadPoolExecutor
 COLUMNS = [('explore_done_s', 'done (s)', '%.1f'), ('time_s', 'total (s)', '%.1f'),
            ('coverage_95_s', '95 % (s)', '%.1f'), ('coverage_99_s', '99 % (s)', '%.1f'),
            ('reachable_known_fraction', 'coverage', '%.3f'),
-           ('collisions', 'collisions', '%d'), ('path_length_m', 'path (m)', '%.1f'),
+           ('collisions', 'collisions', '%d'), ('path_to_done_m', 'path to done (m)', '%.1f'),
+           ('path_length_m', 'path (m)', '%.1f'),
            ('wall_precision', 'wall precision', '%.3f'), ('home_error_m', 'home (m)', '%.3f')]
 
 

@@ -11,7 +11,9 @@ Waits for frontier_explorer's status `done` (or `failed`, or ~timeout_s of sim t
     from the first exploring status until the explorer first leaves exploring, i.e. starts home
     or stops), `coverage_99_s` (until 99 % of the reachable free space was known; sampled every
     2 s of sim time; `coverage_90_s` and `coverage_95_s` likewise), `path_length_m` (ground
-    truth) and, with ~world_file, `wall_precision` (map_agreement's share of occupied map cells
+    truth), `path_to_done_m` (the part of it driven from the first exploring status until
+    explore_done_s: divided by the controller's top speed, a lower bound on explore_done_s for
+    that route, so a time can be split into route and driving) and, with ~world_file, `wall_precision` (map_agreement's share of occupied map cells
     within 1.5 cells of a world wall),
   - publishes the numbers as JSON on ~summary (std_msgs/String, latched), writes ~report_file,
   - and exits when ~exit_when_done (the launch file marks it required: everything shuts down).
@@ -103,9 +105,11 @@ def reachable_known(world, slam_msg, start_xy, clearance_m):
     return int(len(xs)), known_fraction(xs, ys, slam_msg)
 
 
-def path_length(truth):
-    """Length (m) of the ground-truth polyline [(t, x, y), ...]."""
-    return float(sum(math.hypot(b[1] - a[1], b[2] - a[2]) for a, b in zip(truth, truth[1:])))
+def path_length(truth, t0=None, t1=None):
+    """Length (m) of the ground-truth polyline [(t, x, y), ...], or of its part from t0 to t1
+    (sim seconds; None: from the start, to the end)."""
+    pts = [p for p in truth if (t0 is None or p[0] >= t0) and (t1 is None or p[0] <= t1)]
+    return float(sum(math.hypot(b[1] - a[1], b[2] - a[2]) for a, b in zip(pts, pts[1:])))
 
 
 class MissionReport:
@@ -281,6 +285,9 @@ class MissionReport:
                 r['coverage_%d_s' % round(100 * f)] = (round((t - start).to_sec(), 1)
                                                        if start and t else None)
             r['path_length_m'] = round(path_length(self.truth), 2) if self.truth else None
+            r['path_to_done_m'] = (round(path_length(self.truth, start.to_sec(),
+                                                     self.explore_done.to_sec()), 2)
+                                   if self.truth and start and self.explore_done else None)
             if self.truth and self.slam is not None:
                 p = self.slam.pose.pose.position
                 r['final_pose_error_m'] = round(math.hypot(p.x - self.truth[-1][1],
