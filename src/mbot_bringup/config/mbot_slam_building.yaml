@@ -10,3 +10,8 @@ odom_max_speed_m_s: 10.0  # the raw CSAIL odometry has steps faster than 1.5 m/s
                           # then rebases and loses its track there)
 backend: graph            # loop closure
 graph/local_override_margin: 0.0  # a jumpy front end: the local match replaces its motion
+l_occ_range_m: 0.0        # every hit adds l_occ: mbot_slam.yaml's 2.5 m (far hits weigh less, for
+                          # the simulator's 10 m office maps) costs a building's long corridors
+                          # their far walls. 2.5 -> 0: CSAIL ATE 0.096 / 0.105 / 0.095 -> 0.094 /
+                          # 0.095 / 0.086 m (seeds 1-3; relative 0.031 -> 0.031-0.032 m), Freiburg
+                          # 0.076 / 0.074 / 0.078 -> 0.074 / 0.073 / 0.077 m
