@@ -13,8 +13,9 @@ Waits for frontier_explorer's status `done` (or `failed`, or ~timeout_s of sim t
     2 s of sim time; `coverage_90_s` and `coverage_95_s` likewise), `path_length_m` (ground
     truth), `path_to_done_m` (the part of it driven from the first exploring status until
     explore_done_s: divided by the controller's top speed, a lower bound on explore_done_s for
-    that route, so a time can be split into route and driving) and, with ~world_file, `wall_precision` (map_agreement's share of occupied map cells
-    within 1.5 cells of a world wall),
+    that route, so a time can be split into route and driving) and, with ~world_file,
+    `wall_precision` (map_agreement's share of occupied map cells within 1.5 cells of a world
+    wall),
   - publishes the numbers as JSON on ~summary (std_msgs/String, latched), writes ~report_file,
   - and exits when ~exit_when_done (the launch file marks it required: everything shuts down).
 
