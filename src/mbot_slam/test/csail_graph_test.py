@@ -24,16 +24,16 @@ DATASETS = slam_offline_test.DATASETS
 LOG = os.path.join(DATASETS, 'carmen', 'mit-csail.clf')
 REFERENCE = os.path.join(DATASETS, 'carmen', 'csail-corrected.log.gz')
 # The targets are ATE 0.10 m and relative 0.030 m. Measured with the defaults (README
-# "Pose-graph back end"): ATE 0.094 / 0.095 / 0.086 m, relative 0.0314 / 0.0318 / 0.0316 m with
-# the front end's seeds 1 / 2 / 3: the relative target is not quite reached. The bounds sit
-# above the seed spread of an earlier back end (0.116 m / 0.0322 m) and catch a regression (the
-# back end before that: 0.129 / 0.031, and 0.13 .. 1.1 m under small changes).
-MAX_ATE_M = 0.125
-MAX_REL_TRANS_M = 0.034
+# "Pose-graph back end"): ATE 0.078 / 0.093 / 0.093 / 0.081 / 0.082 m, relative 0.0299 / 0.0297 /
+# 0.0295 / 0.0295 / 0.0299 m with the front end's seeds 1-5 (seeds 6-10: at most 0.087 m /
+# 0.0295 m). The ATE bound is the target; the relative bound sits 0.001 m above the seed spread
+# (the back end before the building overlay's denser points: 0.0314 - 0.0318 m).
+MAX_ATE_M = 0.10
+MAX_REL_TRANS_M = 0.031
 # --reference-check: on the pairs whose scans match each other well, the three-cornered hat of
-# (reference, SLAM, scan-to-scan) gives each one's own error per pair: measured 0.036 m for the
-# GMapping-corrected reference, 0.016 m for the SLAM, 0.006 m for the scan-to-scan fits over 178
-# of 405 pairs. The SLAM must stay locally finer than the reference it is scored against.
+# (reference, SLAM, scan-to-scan) gives each one's own error per pair: measured 0.035 m for the
+# GMapping-corrected reference, 0.0095 m for the SLAM, 0.0085 m for the scan-to-scan fits over 178
+# of 405 pairs (0.036 / 0.016 / 0.006 m before the denser points). The SLAM must stay locally finer than the reference it is scored against.
 
 
 @unittest.skipUnless(os.path.exists(LOG) and os.path.exists(REFERENCE),
