@@ -33,7 +33,8 @@ MAX_REL_TRANS_M = 0.031
 # --reference-check: on the pairs whose scans match each other well, the three-cornered hat of
 # (reference, SLAM, scan-to-scan) gives each one's own error per pair: measured 0.035 m for the
 # GMapping-corrected reference, 0.0095 m for the SLAM, 0.0085 m for the scan-to-scan fits over 178
-# of 405 pairs (0.036 / 0.016 / 0.006 m before the denser points). The SLAM must stay locally finer than the reference it is scored against.
+# of 405 pairs (0.036 / 0.016 / 0.006 m before the denser points). The SLAM must stay locally
+# finer than the reference it is scored against.
 
 
 @unittest.skipUnless(os.path.exists(LOG) and os.path.exists(REFERENCE),
