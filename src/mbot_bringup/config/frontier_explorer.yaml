@@ -13,6 +13,12 @@ min_frontier_length_m: 0.3   # shorter frontiers are dropped: narrower than the 
                              #   office 360-361 -> 314-318 s to done (seed 1), coverage 1.000 on the
                              #   maze, office and wing (0.999); maze and wing times unchanged
 start_search_radius_m: 0.3
+# A run of at most this many unknown cells in a wall's line with a wall cell at both ends makes no
+# frontier (0 = off): a wall seen at a glancing angle is hit every few cells, and what lies between
+# the hits hides no space. 0 -> 5 (launch_docs/explore.md, seeds 1 / 2 / 3): office done 279 /
+# 285 / 270 -> 271 / 227 / 266 s, wing (explore_large.yaml) 300 / 249 / 285 -> 241 / 266 / 273 s,
+# maze 46.7 / 45.5 / 48.6 -> 46.8 / 46.6 / 48.4 s; 8 cells: office 302 / 330 / 293 s
+wall_gap_cells: 5
 target_radius_m: 0.5         # a target is a navigable cell within this of the frontier
 blacklist_radius_m: 0.25
 max_plan_attempts: 10

@@ -31,6 +31,7 @@ bool loadExplorerOptions(const ros::NodeHandle& pnh, ExplorerNodeOptions* o, std
   p.readInRange("min_frontier_length_m", &e.frontier.min_frontier_length_m, 0.0, 100.0);
   p.readInRange("start_search_radius_m", &e.frontier.start_search_radius_m, 0.0, 10.0);
   p.readInRange("target_radius_m", &e.frontier.target_radius_m, 0.001, 10.0);
+  p.readInRange("wall_gap_cells", &e.frontier.wall_gap_cells, 0, 100);
   p.readInRange("blacklist_radius_m", &e.blacklist_radius_m, 0.0, 10.0);
   p.readInRange("max_plan_attempts", &e.max_plan_attempts, 1, 1000);
   p.readInRange("goal_timeout_s", &e.goal_timeout_s, 0.1, 3600.0);

@@ -52,6 +52,9 @@ std::string FrontierOptions::validate(const std::string& prefix) const {
   nonNegative("min_frontier_length_m", min_frontier_length_m);
   nonNegative("start_search_radius_m", start_search_radius_m);
   nonNegative("default_clearance_m", default_clearance_m);
+  if (wall_gap_cells < 0 || wall_gap_cells > 100) {
+    out << prefix << "wall_gap_cells: must be in [0, 100], got " << wall_gap_cells << "\n";
+  }
   if (!(std::isfinite(target_radius_m) && target_radius_m > 0.0)) {
     out << prefix << "target_radius_m: must be > 0, got " << target_radius_m << "\n";
   }
@@ -134,6 +137,32 @@ FrontierResult FrontierDetector::find(const common::OccupancyMap& map, double ro
   }
   result.start_cell = start;
 
+  // wall_gap_cells: an unknown cell in a run of at most wall_gap_cells unknown cells along its
+  // wall line (the row for a vertical step dx == 0, the column for a horizontal one) with an
+  // occupied cell at both ends hides nothing.
+  const int gap = options_.wall_gap_cells;
+  // Steps from (col, row) to the end of its unknown run in direction (sc, sr) when that end is
+  // an occupied cell within `gap` steps, else 0.
+  auto wallSteps = [&](int col, int row, int sc, int sr) {
+    for (int i = 1; i <= gap; ++i) {
+      const int c = col + i * sc;
+      const int r = row + i * sr;
+      if (!map.inBounds(c, r)) return 0;
+      const int8_t v = map.cells[index(c, r)];
+      if (v < 0) continue;          // unknown: the run goes on
+      return v > max_free ? i : 0;  // occupied ends it well, free does not
+    }
+    return 0;
+  };
+  auto inWallGap = [&](int col, int row, int dx) {
+    if (gap <= 0) return false;
+    const int sc = dx == 0 ? 1 : 0;
+    const int sr = dx == 0 ? 0 : 1;
+    const int a = wallSteps(col, row, sc, sr);
+    const int b = a > 0 ? wallSteps(col, row, -sc, -sr) : 0;
+    return a > 0 && b > 0 && a + b - 1 <= gap;
+  };
+
   // Algorithm 4: 4-connected BFS over free cells, noting frontier cells as they are reached.
   std::vector<int> dist(static_cast<size_t>(w) * h, -1);
   std::vector<uint8_t> is_frontier(dist.size(), 0);
@@ -153,7 +182,7 @@ FrontierResult FrontierDetector::find(const common::OccupancyMap& map, double ro
       if (!map.inBounds(nc, nr)) continue;
       const size_t ni = index(nc, nr);
       if (map.cells[ni] < 0) {
-        frontier = true;
+        if (!inWallGap(nc, nr, kDx4[k])) frontier = true;
       } else if (dist[ni] < 0 && isFree(nc, nr)) {
         dist[ni] = d + 1;
         queue.push_back(GridCell{nc, nr});

@@ -55,6 +55,13 @@ struct FrontierOptions {
   // Default navigability when no predicate is given: no non-free cell (occupied or unknown)
   // within this radius of the cell centre (0 = every free cell is navigable). >= 0.
   double default_clearance_m = 0.1;
+  // An unknown cell in a run of at most this many unknown cells along a wall's line, with an
+  // occupied cell at both ends, does not make its free neighbour a frontier cell (0 = off, in
+  // [0, 100]): a wall seen at a glancing angle is hit every few cells, and the cells between the
+  // hits hide no space (nor could the robot pass a gap that narrow). The line is the one across
+  // the step from the free cell to the unknown one (a row for a step up or down, a column for a
+  // step left or right).
+  int wall_gap_cells = 0;
 
   std::string validate(const std::string& prefix = "") const;
 };
