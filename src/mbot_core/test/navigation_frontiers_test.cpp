@@ -43,6 +43,15 @@ std::vector<std::pair<int, int>> sortedCells(const Frontier& f) {
   return out;
 }
 
+// Every frontier cell of a result, sorted.
+std::vector<std::pair<int, int>> allCells(const FrontierResult& r) {
+  std::vector<std::pair<int, int>> out;
+  for (const Frontier& f : r.frontiers)
+    for (const GridCell& g : f.cells) out.emplace_back(g.col, g.row);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 FrontierOptions noMinimum() {
   FrontierOptions o;
   o.min_frontier_length_m = 0.0;
@@ -90,30 +99,21 @@ TEST(NavigationFrontiers, WallGapCellsIgnoreShortUnknownRunsInAWall) {
   FrontierOptions o = noMinimum();
   const FrontierResult off = FrontierDetector(o).find(m, c(0), c(0));
   ASSERT_EQ(off.status, FrontierStatus::kOk) << off.message;
-  size_t cells_off = 0;
-  for (const Frontier& f : off.frontiers) cells_off += f.cells.size();
   // Row 1 (the free row under the wall): every cell under an unknown one, i.e. all but the four
   // under a hit ('#' at 0, 3, 7) or under the free cell (12); and that free cell (12, 2) itself.
-  EXPECT_EQ(cells_off, 11u);
+  EXPECT_EQ(allCells(off).size(), 11u);
 
   o.wall_gap_cells = 3;
   const FrontierResult on = FrontierDetector(o).find(m, c(0), c(0));
   ASSERT_EQ(on.status, FrontierStatus::kOk) << on.message;
-  std::vector<std::pair<int, int>> cells;
-  for (const Frontier& f : on.frontiers)
-    for (const GridCell& g : f.cells) cells.emplace_back(g.col, g.row);
-  std::sort(cells.begin(), cells.end());
   // The runs of 2 (cols 1-2) and 3 (4-6) are closed; the run of 4 (8-11) ends in the free
   // cell 12 and stays, as does 13 (it ends off the map), and (12, 2) under the unknown top row.
-  EXPECT_EQ(cells,
+  EXPECT_EQ(allCells(on),
             (std::vector<std::pair<int, int>>{{8, 1}, {9, 1}, {10, 1}, {11, 1}, {12, 2}, {13, 1}}));
 
   o.wall_gap_cells = 2;
-  const FrontierResult two = FrontierDetector(o).find(m, c(0), c(0));
-  size_t cells_two = 0;
-  for (const Frontier& f : two.frontiers) cells_two += f.cells.size();
-  EXPECT_EQ(cells_two, 9u);  // the run of 3 is too long now: 4, 5, 6 are frontier cells again
-
+  // The run of 3 is too long now: 4, 5, 6 are frontier cells again.
+  EXPECT_EQ(allCells(FrontierDetector(o).find(m, c(0), c(0))).size(), 9u);
   o.wall_gap_cells = -1;
   EXPECT_NE(o.validate("").find("wall_gap_cells"), std::string::npos);
 }

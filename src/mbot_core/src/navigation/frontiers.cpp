@@ -159,8 +159,9 @@ FrontierResult FrontierDetector::find(const common::OccupancyMap& map, double ro
     const int sc = dx == 0 ? 1 : 0;
     const int sr = dx == 0 ? 0 : 1;
     const int a = wallSteps(col, row, sc, sr);
-    const int b = a > 0 ? wallSteps(col, row, -sc, -sr) : 0;
-    return a > 0 && b > 0 && a + b - 1 <= gap;
+    if (a == 0) return false;
+    const int b = wallSteps(col, row, -sc, -sr);
+    return b > 0 && a + b - 1 <= gap;
   };
 
   // Algorithm 4: 4-connected BFS over free cells, noting frontier cells as they are reached.
